@@ -1,0 +1,7 @@
+"""``python -m flightsym`` runs the command line."""
+
+import sys
+
+from flightsym.cli import main
+
+sys.exit(main())

@@ -1,0 +1,1 @@
+"""Generic assembled models: building blocks wired into complete :class:`~flightsym.model.Model` objects."""

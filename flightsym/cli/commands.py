@@ -1,0 +1,123 @@
+"""Subcommands of the ``flightsym`` command line (each registers itself in ``REGISTRY``)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from flightsym import library
+from flightsym.cli.format import print_table
+
+__all__ = ["REGISTRY", "BadArguments", "parse_assignments"]
+
+REGISTRY: list[Callable[[Any], None]] = []
+
+
+class BadArguments(ValueError):
+    """A command-line argument is malformed (exit status 2)."""
+
+
+def register(fn: Callable[[Any], None]) -> Callable[[Any], None]:
+    REGISTRY.append(fn)
+    return fn
+
+
+def parse_assignments(items: list[str] | None, what: str) -> dict[str, float]:
+    """``["a=1", "b=2.5"]`` -> ``{"a": 1.0, "b": 2.5}``; malformed items raise :class:`BadArguments`."""
+    out: dict[str, float] = {}
+    for item in items or []:
+        name, sep, value = item.partition("=")
+        name = name.strip()
+        if not sep or not name:
+            raise BadArguments(f"{what} {item!r} must have the form NAME=VALUE")
+        try:
+            number = float(value)
+        except ValueError:
+            raise BadArguments(f"{what} {name}: {value!r} is not a number") from None
+        if not math.isfinite(number):
+            raise BadArguments(f"{what} {name}: {value!r} is not finite")
+        if name in out:
+            raise BadArguments(f"{what} {name} given twice")
+        out[name] = number
+    return out
+
+
+def emit_json(obj: dict[str, Any]) -> None:
+    """Print exactly one JSON object on stdout."""
+    print(json.dumps(obj, default=_jsonable, allow_nan=False))
+
+
+def _jsonable(o: Any) -> Any:
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    if isinstance(o, (np.floating, np.integer)):
+        return o.item()
+    raise TypeError(f"cannot serialise {type(o).__name__}")
+
+
+@register
+def _models(sub: Any) -> None:
+    p = sub.add_parser("models", help="list the bundled models", description="List the bundled models.")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+
+    def run(args: argparse.Namespace) -> int:
+        infos = library.list_models()
+        if args.json:
+            emit_json({"models": [{"name": i.name, "summary": i.summary} for i in infos]})
+        else:
+            print_table(["model", "summary"], [[i.name, i.summary] for i in infos])
+        return 0
+
+    p.set_defaults(handler=run)
+
+
+@register
+def _info(sub: Any) -> None:
+    p = sub.add_parser(
+        "info", help="signals, units, parameters and sources of a model",
+        description="Show a model's signals, units, parameters and sources.",
+        epilog="example: flightsym info rigid_body --option attitude=321",
+    )
+    p.add_argument("model", help="bundled model name")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+
+    def run(args: argparse.Namespace) -> int:
+        model = library.load_model(args.model)
+        if args.json:
+            groups = {}
+            for kind in ("states", "inputs", "disturbances", "noise", "parameters", "outputs"):
+                groups[kind] = [
+                    {"name": s.name, "unit": s.unit, "description": s.description,
+                     **({"default": s.default} if s.default is not None else {}),
+                     **({"lower": s.lower} if math.isfinite(s.lower) else {}),
+                     **({"upper": s.upper} if math.isfinite(s.upper) else {}),
+                     **({"source": s.source} if s.source else {})}
+                    for s in model.group(kind)
+                ]
+            emit_json({"model": model.name, "description": model.description, "implicit": model.implicit,
+                       "unit_system": model.unit_system, **groups,
+                       "metadata": {k: str(v) for k, v in model.metadata.items()}})
+        else:
+            print(model.describe())
+        return 0
+
+    p.set_defaults(handler=run)
+
+
+@register
+def _demo(sub: Any) -> None:
+    p = sub.add_parser("demo", help="the main job: a worked example end to end",
+                       description="Run the flightsym demonstration.")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+
+    def run(args: argparse.Namespace) -> int:
+        from flightsym.cli import demo
+
+        return demo.run(json_output=args.json)
+
+    p.set_defaults(handler=run)

@@ -1,0 +1,585 @@
+"""The symbolic model core (reference chapter section 2.5, eqs. 2.60-2.71).
+
+A :class:`Model` is a frozen description of a flight-dynamics plant
+
+* state equation, in implicit form ``F(dζ/dt, ζ, u, ν, p, t) = 0`` (eq. 2.68 generalized so that forces
+  depending on state derivatives, such as the aerodynamic-inertia terms of eqs. 2.120-2.121, stay exact);
+  explicit models have ``F = dζ/dt - f(ζ, u, ν, p, t)``;
+* output equation ``y = h(ζ, u, ν, w, p, t)`` (eq. 2.69), where ``w`` is measurement noise;
+* auxiliary signals: named intermediate expressions (forces, moments, coefficients) that analyses such as
+  stability-derivative extraction differentiate.
+
+with named, unit-annotated states ``ζ``, control inputs ``u``, disturbance inputs ``ν`` (process noise,
+eq. 2.66), measurement-noise inputs ``w``, parameters ``p`` and outputs ``y``.  The equations are CasADi
+expressions compiled once into CasADi Functions with named inputs and outputs.  Parameters are overridable
+per call without a rebuild.
+
+Models are made with a :class:`ModelBuilder`: declare signals (each declaration returns its CasADi symbol),
+write the equations with building-block functions, then :meth:`ModelBuilder.build`.
+
+Implicit models must be affine in ``dζ/dt`` (every case in the reference chapter is); the explicit form
+``dζ/dt = -E⁻¹ F(0, ζ, ...)`` with ``E = ∂F/∂(dζ/dt)`` is then formed symbolically, and ``E`` is available for
+descriptor-form linearization.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from flightsym.errors import MissingSignalError, ModelDefinitionError, ShapeError, UnknownSignalError
+from flightsym.signals import GROUP_KINDS, Signal, SignalGroup
+
+__all__ = ["Model", "ModelBuilder", "ModelSymbols", "ModelFunctions", "ARGUMENT_GROUPS"]
+
+#: Which signal groups each compiled function takes, in call order (plus time ``t`` last).
+ARGUMENT_GROUPS = {
+    "F": ("xdot", "x", "u", "nu", "p", "t"),
+    "f": ("x", "u", "nu", "p", "t"),
+    "h": ("x", "u", "nu", "w", "p", "t"),
+    "aux": ("x", "u", "nu", "p", "t"),
+    "E": ("x", "u", "nu", "p", "t"),
+}
+
+_GROUP_OF_ARG = {"x": "states", "u": "inputs", "nu": "disturbances", "w": "noise", "p": "parameters"}
+
+
+@dataclass(frozen=True)
+class ModelSymbols:
+    """The CasADi symbols and expressions a model was built from (for analyses that differentiate).
+
+    ``F`` is the implicit residual in terms of ``xdot``; ``f``, ``h`` and ``aux`` are explicit (any
+    dependence on ``xdot`` has been eliminated).  ``E = ∂F/∂xdot``.
+    """
+
+    xdot: ca.SX
+    x: ca.SX
+    u: ca.SX
+    nu: ca.SX
+    w: ca.SX
+    p: ca.SX
+    t: ca.SX
+    F: ca.SX
+    f: ca.SX
+    h: ca.SX
+    aux: ca.SX
+    E: ca.SX
+
+    def __reduce__(self):
+        # SX graphs pickle only as a whole (shared symbols must stay shared), so serialize all fields at once.
+        ser = ca.StringSerializer()
+        ser.pack([getattr(self, f) for f in _SYMBOL_FIELDS])
+        return (_unpack_symbols, (ser.encode(),))
+
+    def args(self, which: str) -> list[ca.SX]:
+        """Symbols in the argument order of compiled function ``which`` (see ``ARGUMENT_GROUPS``)."""
+        return [getattr(self, a) for a in ARGUMENT_GROUPS[which]]
+
+
+class FrozenMapping(Mapping):
+    """A read-only, picklable mapping (documentation metadata of a model)."""
+
+    def __init__(self, data: Mapping[str, Any] | None = None):
+        self._data = dict(data or {})
+
+    def __getitem__(self, key: str) -> Any:
+        return self._data[key]
+
+    def __iter__(self):
+        return iter(self._data)
+
+    def __len__(self) -> int:
+        return len(self._data)
+
+    def __repr__(self) -> str:
+        return f"FrozenMapping({self._data!r})"
+
+
+_SYMBOL_FIELDS = ("xdot", "x", "u", "nu", "w", "p", "t", "F", "f", "h", "aux", "E")
+
+
+def _unpack_symbols(data: str) -> ModelSymbols:
+    return ModelSymbols(*ca.StringDeserializer(data).unpack())
+
+
+@dataclass(frozen=True)
+class ModelFunctions:
+    """Compiled CasADi Functions of a model, with named inputs and outputs."""
+
+    F: ca.Function
+    f: ca.Function
+    h: ca.Function
+    aux: ca.Function
+    E: ca.Function
+
+
+@dataclass(frozen=True)
+class Model:
+    """A frozen, named, unit-annotated flight-dynamics model (eqs. 2.68-2.69).
+
+    Do not construct directly; use :class:`ModelBuilder`.  Numeric evaluation accepts each signal group
+    as a ``{name: value}`` mapping or as an array in declared order, with an optional leading batch axis;
+    batches are evaluated through CasADi ``map`` (threads), not Python loops.
+
+    Attributes
+    ----------
+    name, description : str
+    states, inputs, disturbances, noise, parameters, outputs, auxiliaries : SignalGroup
+    implicit : bool
+        Whether the state equation is given implicitly (``E`` is not the identity).
+    unit_system : str or None
+        ``"SI"``, ``"US"`` or ``None`` for unit-agnostic models.
+    quaternions : tuple of 4-tuples of state names
+        Quaternion attitude states (vector part first, scalar last), so that linearization can reduce them
+        to a minimal three-parameter attitude error.
+    metadata : mapping
+        Free-form documentation: sources, choices, notes.
+    """
+
+    name: str
+    description: str
+    states: SignalGroup
+    inputs: SignalGroup
+    disturbances: SignalGroup
+    noise: SignalGroup
+    parameters: SignalGroup
+    outputs: SignalGroup
+    auxiliaries: SignalGroup
+    implicit: bool
+    symbols: ModelSymbols = field(repr=False, compare=False)
+    functions: ModelFunctions = field(repr=False, compare=False)
+    unit_system: str | None = None
+    quaternions: tuple[tuple[str, str, str, str], ...] = ()
+    equation_names: tuple[str, ...] = ()
+    metadata: Mapping[str, Any] = field(default_factory=dict, compare=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "metadata", FrozenMapping(self.metadata))
+
+    # -- introspection ------------------------------------------------------------------------------
+    @property
+    def nx(self) -> int:
+        """Number of states."""
+        return len(self.states)
+
+    @property
+    def nu(self) -> int:
+        """Number of control inputs."""
+        return len(self.inputs)
+
+    @property
+    def ny(self) -> int:
+        """Number of outputs."""
+        return len(self.outputs)
+
+    def group(self, kind: str) -> SignalGroup:
+        """The signal group called ``kind`` (``"states"``, ``"inputs"``, ...)."""
+        if kind not in GROUP_KINDS:
+            raise UnknownSignalError(kind, "signal group", tuple(GROUP_KINDS))
+        return getattr(self, kind)
+
+    def units(self) -> dict[str, str]:
+        """Unit of every named signal (states, inputs, disturbances, noise, parameters, outputs)."""
+        out: dict[str, str] = {}
+        for kind in ("outputs", "auxiliaries", "parameters", "noise", "disturbances", "inputs", "states"):
+            out.update(self.group(kind).units)
+        return out
+
+    def with_parameters(self, **defaults: float) -> Model:
+        """A copy whose parameter defaults are changed (no symbolic rebuild)."""
+        sigs = list(self.parameters.signals)
+        for name, value in defaults.items():
+            i = self.parameters.index(name)
+            v = float(value)
+            if not math.isfinite(v):
+                raise ModelDefinitionError(f"parameter {name!r}: value {value} is not finite")
+            sigs[i] = replace(sigs[i], default=v)
+        return replace(self, parameters=SignalGroup("parameters", tuple(sigs)))
+
+    # -- value conversion ---------------------------------------------------------------------------
+    def parameter_vector(self, p: Mapping[str, float] | Sequence[float] | np.ndarray | None = None) -> np.ndarray:
+        """Parameter values in declared order: defaults overridden by ``p`` (a partial mapping or a full array)."""
+        return self.parameters.vector(p, base=self.parameters.defaults, partial=True, allow_batch=True)
+
+    def vector(self, kind: str, values: Any, *, allow_batch: bool = True) -> np.ndarray:
+        """Validated values of signal group ``kind`` in declared order.
+
+        ``None`` means zeros for inputs, disturbances and noise (the unforced, undisturbed case of eq. 2.70)
+        and the defaults for parameters; states must always be given.
+        """
+        group = self.group(kind)
+        if kind == "parameters":
+            return self.parameter_vector(values)
+        if values is None and kind in ("inputs", "disturbances", "noise"):
+            return np.zeros(len(group))
+        return group.vector(values, allow_batch=allow_batch)
+
+    def named(self, kind: str, values: Any) -> dict[str, Any]:
+        """``{name: value}`` of an array of group ``kind`` in declared order."""
+        return self.group(kind).as_dict(values)
+
+    # -- numeric evaluation -------------------------------------------------------------------------
+    def _call(self, which: str, values: dict[str, Any]) -> np.ndarray:
+        fun: ca.Function = getattr(self.functions, which)
+        args = []
+        batch = None
+        for a in ARGUMENT_GROUPS[which]:
+            if a == "t":
+                v = np.asarray(values.get("t", 0.0), dtype=float)
+                if v.ndim > 1:
+                    raise ShapeError(f"time t: expected a scalar or a 1-D batch, got shape {v.shape}")
+                if not np.all(np.isfinite(v)):
+                    raise ShapeError("time t must be finite")
+                v = v.reshape(-1, 1) if v.ndim == 1 else v.reshape(1)
+            elif a == "xdot":
+                v = self.states.vector(values["xdot"], allow_batch=True)
+            else:
+                v = self.vector(_GROUP_OF_ARG[a], values.get(a), allow_batch=True)
+            if v.ndim == 2:
+                if batch is not None and v.shape[0] != batch:
+                    raise ShapeError(f"argument {a!r}: batch length {v.shape[0]} differs from {batch}")
+                batch = v.shape[0]
+            args.append(v)
+        if batch is None:
+            out = fun.call([ca.DM(v) for v in args])[0]
+            return np.asarray(out, dtype=float).reshape(-1)
+        cols = [np.broadcast_to(v.reshape(1, -1) if v.ndim == 1 else v, (batch, v.shape[-1])).T for v in args]
+        mapped = fun.map(batch, "thread", 2)
+        out = mapped.call([ca.DM(np.ascontiguousarray(c)) for c in cols])[0]
+        return np.asarray(out, dtype=float).T
+
+    def state_derivative(self, x, u=None, nu=None, p=None, t=0.0) -> np.ndarray:
+        """dζ/dt = f(ζ, u, ν, p, t) (eq. 2.68), shape ``(nx,)`` or ``(N, nx)`` for a batch."""
+        return self._call("f", {"x": x, "u": u, "nu": nu, "p": p, "t": t})
+
+    def residual(self, xdot, x, u=None, nu=None, p=None, t=0.0) -> np.ndarray:
+        """Implicit residual F(dζ/dt, ζ, u, ν, p, t), zero on solutions."""
+        return self._call("F", {"xdot": xdot, "x": x, "u": u, "nu": nu, "p": p, "t": t})
+
+    def output(self, x, u=None, nu=None, w=None, p=None, t=0.0) -> np.ndarray:
+        """y = h(ζ, u, ν, w, p, t) (eq. 2.69), shape ``(ny,)`` or ``(N, ny)``."""
+        return self._call("h", {"x": x, "u": u, "nu": nu, "w": w, "p": p, "t": t})
+
+    def auxiliary(self, x, u=None, nu=None, p=None, t=0.0) -> np.ndarray:
+        """Auxiliary signals (forces, moments, coefficients...) in declared order."""
+        return self._call("aux", {"x": x, "u": u, "nu": nu, "p": p, "t": t})
+
+    def mass_matrix(self, x, u=None, nu=None, p=None, t=0.0) -> np.ndarray:
+        """E = ∂F/∂(dζ/dt) at a point (the identity for explicit models), shape ``(nx, nx)``."""
+        vals = {"x": x, "u": u, "nu": nu, "p": p, "t": t}
+        out = self.functions.E.call(
+            [ca.DM(self.vector(_GROUP_OF_ARG[a], vals[a], allow_batch=False)) if a != "t" else ca.DM(t)
+             for a in ARGUMENT_GROUPS["E"]]
+        )[0]
+        return np.asarray(ca.densify(out), dtype=float)
+
+    def evaluate(self, x, u=None, nu=None, w=None, p=None, t=0.0) -> dict[str, dict[str, Any]]:
+        """Named state derivatives, outputs and auxiliary signals at one point or a batch."""
+        xdot = self.state_derivative(x, u, nu, p, t)
+        return {
+            "xdot": self.named("states", xdot),
+            "outputs": self.named("outputs", self.output(x, u, nu, w, p, t)) if self.ny else {},
+            "auxiliaries": self.named("auxiliaries", self.auxiliary(x, u, nu, p, t)) if len(self.auxiliaries) else {},
+        }
+
+    def describe(self) -> str:
+        """A readable listing of the model's signals, units and parameter values."""
+        lines = [f"model {self.name}: {self.description}".rstrip(": ")]
+        if self.unit_system:
+            lines.append(f"unit system: {self.unit_system}")
+        lines.append(f"state equation: {'implicit (E not identity)' if self.implicit else 'explicit'}")
+        for kind in ("states", "inputs", "disturbances", "noise", "parameters", "outputs"):
+            group = self.group(kind)
+            if not len(group):
+                continue
+            lines.append(f"{kind}:")
+            for s in group:
+                extra = []
+                if s.default is not None:
+                    extra.append(f"= {s.default:g}")
+                if s.bounded:
+                    extra.append(f"in [{s.lower:g}, {s.upper:g}]")
+                if s.source:
+                    extra.append(f"source: {s.source}")
+                lines.append(f"  {s.name:<14} [{s.unit}] {s.description} {' '.join(extra)}".rstrip())
+        return "\n".join(lines)
+
+
+class ModelBuilder:
+    """Mutable workspace that assembles a :class:`Model` from building-block expressions.
+
+    Every ``state``/``input``/``disturbance``/``noise``/``parameter`` declaration returns the CasADi ``SX``
+    symbol of that signal; the plural forms return a column vector.  Equations are given per state, either
+    explicitly (:meth:`set_derivative`) or as implicit residual rows (:meth:`set_residual`, using
+    :meth:`derivative` for the symbols of state derivatives).
+
+    Examples
+    --------
+    >>> b = ModelBuilder("spring")
+    >>> x = b.state("x", "m"); v = b.state("v", "m/s")
+    >>> k = b.parameter("k", 4.0, "N/m"); F = b.input("F", "N")
+    >>> b.set_derivative("x", v); b.set_derivative("v", F - k * x)
+    >>> model = b.build()
+    """
+
+    def __init__(self, name: str, description: str = "", *, unit_system: str | None = None):
+        if not isinstance(name, str) or not name:
+            raise ModelDefinitionError("a model needs a non-empty name")
+        if unit_system not in (None, "SI", "US"):
+            raise ModelDefinitionError(f"unit_system must be 'SI', 'US' or None, got {unit_system!r}")
+        self.name = name
+        self.description = description
+        self.unit_system = unit_system
+        self._signals: dict[str, list[Signal]] = {k: [] for k in GROUP_KINDS}
+        self._symbols: dict[str, dict[str, ca.SX]] = {k: {} for k in GROUP_KINDS}
+        self._xdot: dict[str, ca.SX] = {}
+        self._equations: dict[str, tuple[str, ca.SX]] = {}  # state name -> ("explicit"|"implicit", expr)
+        self._exprs: dict[str, dict[str, ca.SX]] = {"outputs": {}, "auxiliaries": {}}
+        self._quaternions: list[tuple[str, str, str, str]] = []
+        self.metadata: dict[str, Any] = {}
+        self.t = ca.SX.sym("t")
+
+    # -- declarations -------------------------------------------------------------------------------
+    def _declare(self, kind: str, name: str, unit: str, **kw: Any) -> ca.SX:
+        if name in self._symbols[kind]:
+            raise ModelDefinitionError(f"{self.name}: duplicate {GROUP_KINDS[kind]} {name!r}")
+        for other in ("states", "inputs", "disturbances", "noise", "parameters"):
+            if other != kind and name in self._symbols[other]:
+                raise ModelDefinitionError(
+                    f"{self.name}: {name!r} is already declared as a {GROUP_KINDS[other]}"
+                )
+        sig = Signal(name, unit, **kw)
+        sym = ca.SX.sym(name)
+        self._signals[kind].append(sig)
+        self._symbols[kind][name] = sym
+        if kind == "states":
+            self._xdot[name] = ca.SX.sym(f"d{name}_dt")
+        return sym
+
+    def state(self, name: str, unit: str = "1", description: str = "", *, lower: float = -math.inf,
+              upper: float = math.inf) -> ca.SX:
+        """Declare a state ζ_i."""
+        return self._declare("states", name, unit, description=description, lower=lower, upper=upper)
+
+    def input(self, name: str, unit: str = "1", description: str = "", *, lower: float = -math.inf,
+              upper: float = math.inf) -> ca.SX:
+        """Declare a control input u_i (eq. 2.67)."""
+        return self._declare("inputs", name, unit, description=description, lower=lower, upper=upper)
+
+    def disturbance(self, name: str, unit: str = "1", description: str = "") -> ca.SX:
+        """Declare a disturbance (process-noise) input ν_i (eq. 2.66)."""
+        return self._declare("disturbances", name, unit, description=description)
+
+    def noise(self, name: str, unit: str = "1", description: str = "") -> ca.SX:
+        """Declare a measurement-noise input w_i of the output equation (eq. 2.69)."""
+        return self._declare("noise", name, unit, description=description)
+
+    def parameter(self, name: str, default: float, unit: str = "1", description: str = "", *,
+                  source: str = "", lower: float = -math.inf, upper: float = math.inf) -> ca.SX:
+        """Declare a parameter with its default value (overridable per call)."""
+        if default is None:
+            raise ModelDefinitionError(f"{self.name}: parameter {name!r} needs a default value")
+        d = float(default)
+        if not (lower <= d <= upper):
+            raise ModelDefinitionError(
+                f"{self.name}: parameter {name!r} default {d} lies outside [{lower}, {upper}]"
+            )
+        return self._declare("parameters", name, unit, description=description, default=d, source=source,
+                             lower=lower, upper=upper)
+
+    def _many(self, fn: Callable[..., ca.SX], names: Iterable[str], *args: Any, **kw: Any) -> ca.SX:
+        return ca.vertcat(*[fn(n, *args, **kw) for n in names])
+
+    def states(self, names: Iterable[str], unit: str = "1", description: str = "", **kw: Any) -> ca.SX:
+        """Declare several states with one unit; returns their column vector."""
+        return self._many(self.state, names, unit, description, **kw)
+
+    def inputs(self, names: Iterable[str], unit: str = "1", description: str = "", **kw: Any) -> ca.SX:
+        """Declare several control inputs; returns their column vector."""
+        return self._many(self.input, names, unit, description, **kw)
+
+    def disturbances(self, names: Iterable[str], unit: str = "1", description: str = "") -> ca.SX:
+        """Declare several disturbance inputs; returns their column vector."""
+        return self._many(self.disturbance, names, unit, description)
+
+    def noises(self, names: Iterable[str], unit: str = "1", description: str = "") -> ca.SX:
+        """Declare several measurement-noise inputs; returns their column vector."""
+        return self._many(self.noise, names, unit, description)
+
+    def quaternion_states(self, names: Sequence[str], description: str = "attitude quaternion") -> ca.SX:
+        """Declare four states forming a quaternion (vector part first, scalar last; eq. 2.34)."""
+        if len(names) != 4:
+            raise ModelDefinitionError(f"{self.name}: a quaternion needs 4 state names, got {list(names)}")
+        q = self.states(names, "1", description, lower=-1.0, upper=1.0)
+        self._quaternions.append(tuple(names))  # type: ignore[arg-type]
+        return q
+
+    def symbol(self, name: str) -> ca.SX:
+        """The symbol of an already declared state, input, disturbance, noise input or parameter."""
+        for kind in ("states", "inputs", "disturbances", "noise", "parameters"):
+            if name in self._symbols[kind]:
+                return self._symbols[kind][name]
+        raise UnknownSignalError(name, "signal", [n for d in self._symbols.values() for n in d])
+
+    def derivative(self, name: str) -> ca.SX:
+        """The symbol of dζ_name/dt, for implicit equations and for outputs that use accelerations."""
+        if name not in self._xdot:
+            raise UnknownSignalError(name, "state", tuple(self._xdot))
+        return self._xdot[name]
+
+    # -- equations ----------------------------------------------------------------------------------
+    def _set(self, names: str | Sequence[str], expr: Any, how: str) -> None:
+        names_list = [names] if isinstance(names, str) else list(names)
+        e = ca.SX(expr) if not isinstance(expr, ca.SX) else expr
+        e = ca.vec(e)
+        if e.shape[0] != len(names_list):
+            raise ShapeError(
+                f"{self.name}: {len(names_list)} state name(s) {names_list} but an expression of size {e.shape[0]}"
+            )
+        for i, n in enumerate(names_list):
+            if n not in self._xdot:
+                raise UnknownSignalError(n, "state", tuple(self._xdot))
+            if n in self._equations:
+                raise ModelDefinitionError(f"{self.name}: state {n!r} already has an equation")
+            self._equations[n] = (how, e[i])
+
+    def set_derivative(self, names: str | Sequence[str], expr: Any) -> None:
+        """Explicit equation(s) dζ/dt = expr for the named state(s)."""
+        self._set(names, expr, "explicit")
+
+    def set_residual(self, names: str | Sequence[str], expr: Any) -> None:
+        """Implicit equation(s) 0 = expr, one row per named state (the row is named after the state).
+
+        The expression may involve :meth:`derivative` symbols; it must be affine in them.
+        """
+        self._set(names, expr, "implicit")
+
+    def _named_expr(self, kind: str, name: str, expr: Any, unit: str, description: str) -> None:
+        if name in self._exprs[kind]:
+            raise ModelDefinitionError(f"{self.name}: duplicate {GROUP_KINDS[kind]} {name!r}")
+        e = ca.SX(expr) if not isinstance(expr, ca.SX) else expr
+        if e.numel() != 1:
+            raise ShapeError(f"{self.name}: {GROUP_KINDS[kind]} {name!r} must be a scalar, got shape {e.shape}")
+        self._signals[kind].append(Signal(name, unit, description=description))
+        self._exprs[kind][name] = e
+
+    def output(self, name: str, expr: Any, unit: str = "1", description: str = "") -> None:
+        """Declare an output y_i = h_i(ζ, u, ν, w, p, t) (eq. 2.69); may use state-derivative symbols."""
+        self._named_expr("outputs", name, expr, unit, description)
+
+    def auxiliary(self, name: str, expr: Any, unit: str = "1", description: str = "") -> None:
+        """Declare a named intermediate signal (a force, moment or coefficient) for analyses to differentiate."""
+        self._named_expr("auxiliaries", name, expr, unit, description)
+
+    # -- build --------------------------------------------------------------------------------------
+    def build(self) -> Model:
+        """Validate, eliminate state derivatives, compile the CasADi Functions and return the Model."""
+        state_names = [s.name for s in self._signals["states"]]
+        if not state_names:
+            raise ModelDefinitionError(f"{self.name}: a model needs at least one state")
+        missing = [n for n in state_names if n not in self._equations]
+        if missing:
+            raise MissingSignalError(missing, f"equation for state (model {self.name})")
+
+        def vec(kind: str) -> ca.SX:
+            syms = list(self._symbols[kind].values())
+            return ca.vertcat(*syms) if syms else ca.SX(0, 1)
+
+        x, u, nu, w, p = vec("states"), vec("inputs"), vec("disturbances"), vec("noise"), vec("parameters")
+        t = self.t
+        xdot = ca.vertcat(*[self._xdot[n] for n in state_names])
+        rows = []
+        implicit = False
+        for n in state_names:
+            how, e = self._equations[n]
+            if how == "explicit":
+                rows.append(self._xdot[n] - e)
+            else:
+                rows.append(e)
+                implicit = True
+        F = ca.vertcat(*rows)
+
+        allowed_core = ca.vertcat(xdot, x, u, nu, p, t)
+        self._check_free(F, allowed_core, "state equation")
+        E = ca.jacobian(F, xdot)
+        if ca.depends_on(E, xdot):
+            raise ModelDefinitionError(
+                f"{self.name}: the implicit state equation is not affine in the state derivatives; "
+                "only affine implicit models are supported"
+            )
+        if ca.sprank(E.sparsity()) < len(state_names):
+            raise ModelDefinitionError(
+                f"{self.name}: the state-derivative matrix E = dF/d(xdot) is structurally singular; "
+                f"check the implicit equations of {self._structurally_lost(E, state_names)}"
+            )
+        F0 = ca.substitute(F, xdot, ca.SX.zeros(xdot.shape))
+        if implicit:
+            f = ca.solve(E, -F0)
+        else:
+            f = -F0
+        # Outputs and auxiliaries may use accelerations: eliminate them with the explicit f.
+        h_exprs = list(self._exprs["outputs"].values())
+        h = ca.vertcat(*h_exprs) if h_exprs else ca.SX(0, 1)
+        self._check_free(h, ca.vertcat(allowed_core, w), "output equation")
+        h = ca.substitute(h, xdot, f)
+        a_exprs = list(self._exprs["auxiliaries"].values())
+        aux = ca.vertcat(*a_exprs) if a_exprs else ca.SX(0, 1)
+        self._check_free(aux, allowed_core, "auxiliary signals")
+        aux = ca.substitute(aux, xdot, f)
+
+        syms = ModelSymbols(xdot=xdot, x=x, u=u, nu=nu, w=w, p=p, t=t, F=F, f=f, h=h, aux=aux, E=E)
+        names_in = {"xdot": "xdot", "x": "x", "u": "u", "nu": "nu", "w": "w", "p": "p", "t": "t"}
+        fns = ModelFunctions(
+            F=ca.Function(f"{self.name}_F", syms.args("F"), [F], [names_in[a] for a in ARGUMENT_GROUPS["F"]], ["F"]),
+            f=ca.Function(f"{self.name}_f", syms.args("f"), [f], list(ARGUMENT_GROUPS["f"]), ["xdot"]),
+            h=ca.Function(f"{self.name}_h", syms.args("h"), [h], list(ARGUMENT_GROUPS["h"]), ["y"]),
+            aux=ca.Function(f"{self.name}_aux", syms.args("aux"), [aux], list(ARGUMENT_GROUPS["aux"]), ["aux"]),
+            E=ca.Function(f"{self.name}_E", syms.args("E"), [E], list(ARGUMENT_GROUPS["E"]), ["E"]),
+        )
+        groups = {k: SignalGroup(k, tuple(v)) for k, v in self._signals.items()}
+        return Model(
+            name=self.name,
+            description=self.description,
+            implicit=implicit and not _is_identity(E),
+            symbols=syms,
+            functions=fns,
+            unit_system=self.unit_system,
+            quaternions=tuple(self._quaternions),
+            equation_names=tuple(state_names),
+            metadata=dict(self.metadata),
+            **groups,
+        )
+
+    def _check_free(self, expr: ca.SX, allowed: ca.SX, what: str) -> None:
+        # CasADi itself knows which symbols are free; ask it rather than comparing names.
+        try:
+            probe = ca.Function("probe", [allowed], [expr])
+        except RuntimeError as exc:
+            found = re.findall(r"variables \[([^\]]*)\] are free", str(exc))
+            listing = found[0] if found else str(exc).splitlines()[-1]
+            raise ModelDefinitionError(
+                f"{self.name}: the {what} uses symbol(s) [{listing}] that are not declared signals of this model"
+            ) from None
+        if probe.has_free():
+            raise ModelDefinitionError(
+                f"{self.name}: the {what} uses symbols {probe.get_free()} that are not declared signals"
+            )
+
+    @staticmethod
+    def _structurally_lost(E: ca.SX, names: list[str]) -> list[str]:
+        sp = E.sparsity()
+        empty_cols = [names[j] for j in range(len(names)) if sp.colind()[j + 1] == sp.colind()[j]]
+        return empty_cols or names
+
+
+def _is_identity(E: ca.SX) -> bool:
+    if not E.is_constant():
+        return False
+    M = np.asarray(ca.DM(E), dtype=float)
+    return bool(np.array_equal(M, np.eye(M.shape[0])))

@@ -1,0 +1,227 @@
+"""Tests of flightsym.tables.
+
+Oracles: ``scipy.interpolate.RegularGridInterpolator`` (linear, with ``fill_value=None`` for linear
+extrapolation) in 1, 2 and 3 variables, tolerance 1e-12; ``scipy.interpolate.make_interp_spline`` for the
+1-D cubic B-spline (not-a-knot end conditions, tolerance 1e-10); finite differences for derivatives.
+"""
+
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+import pytest
+from scipy.interpolate import RegularGridInterpolator, make_interp_spline
+
+from flightsym.errors import (
+    ModelDefinitionError,
+    NonFiniteInputError,
+    OutOfRangeError,
+    ShapeError,
+    TableDataError,
+)
+from flightsym.tables import Table
+
+RNG = np.random.default_rng(7)
+
+
+def _random_grid(sizes):
+    bps = [np.sort(RNG.uniform(-1.0, 2.0, n)) for n in sizes]
+    for b in bps:  # make sure the points are well separated
+        b += np.arange(b.size) * 0.1
+    values = RNG.normal(size=tuple(sizes))
+    return bps, values
+
+
+def _points_around(bps, count):
+    lo = np.array([b[0] for b in bps])
+    hi = np.array([b[-1] for b in bps])
+    span = hi - lo
+    return RNG.uniform(lo - 0.3 * span, hi + 0.3 * span, (count, len(bps)))
+
+
+@pytest.mark.parametrize("sizes", [(5,), (4, 3), (3, 4, 5)])
+def test_linear_matches_scipy_inside_and_extrapolated(sizes):
+    bps, values = _random_grid(sizes)
+    table = Table.from_grid(bps, values, name="t")
+    ref = RegularGridInterpolator(bps, values, method="linear", bounds_error=False, fill_value=None)
+    pts = _points_around(bps, 200)
+    got = table(*pts.T)
+    assert got.shape == (200,)
+    np.testing.assert_allclose(got, ref(pts), rtol=0, atol=1e-12)
+    # exact at every grid node
+    mesh = np.meshgrid(*bps, indexing="ij")
+    np.testing.assert_allclose(table(*mesh), values, atol=1e-12)
+
+
+@pytest.mark.parametrize("sizes", [(5,), (4, 3), (3, 4, 5)])
+def test_clamp_matches_scipy_on_clipped_inputs(sizes):
+    bps, values = _random_grid(sizes)
+    table = Table.from_grid(bps, values, extrapolation="clamp", name="t")
+    ref = RegularGridInterpolator(bps, values, method="linear")
+    pts = _points_around(bps, 100)
+    clipped = np.clip(pts, [b[0] for b in bps], [b[-1] for b in bps])
+    np.testing.assert_allclose(table(*pts.T), ref(clipped), atol=1e-12)
+
+
+def test_symbolic_matches_numeric_sx_and_mx():
+    bps, values = _random_grid((4, 3))
+    for extrapolation in ("linear", "clamp"):
+        for method in ("linear", "bspline"):
+            table = Table.from_grid(bps, values, method=method, extrapolation=extrapolation, name="t")
+            pts = _points_around(bps, 10)
+            for sym in (ca.SX, ca.MX):
+                a, b = sym.sym("a"), sym.sym("b")
+                f = ca.Function("f", [a, b], [table(a, b)])
+                got = np.array([float(f(*p)) for p in pts])
+                np.testing.assert_allclose(got, table(*pts.T), atol=1e-12)
+
+
+def test_scalar_and_broadcast_shapes():
+    table = Table.from_grid([np.array([0.0, 1.0]), np.array([0.0, 1.0, 2.0])], np.arange(6.0).reshape(2, 3))
+    y = table(0.5, 1.0)
+    assert np.shape(y) == () and float(y) == pytest.approx(2.5)
+    y2 = table(np.array([[0.0], [1.0]]), np.array([0.0, 1.0, 2.0]))
+    np.testing.assert_allclose(y2, np.arange(6.0).reshape(2, 3))
+    assert table(np.zeros(0), np.zeros(0)).shape == (0,)
+
+
+def test_bspline_interpolates_and_matches_scipy_cubic():
+    x = np.linspace(0.0, 3.0, 7)
+    y = np.sin(x) + 0.1 * x**2
+    table = Table.from_grid([x], y, method="bspline", name="s")
+    np.testing.assert_allclose(table(x), y, atol=1e-12)
+    ref = make_interp_spline(x, y, k=3)  # not-a-knot cubic interpolant
+    xs = np.linspace(0.0, 3.0, 41)
+    np.testing.assert_allclose(table(xs), ref(xs), atol=1e-10)
+
+
+def test_bspline_nd_interpolates_grid_with_short_axes():
+    bps, values = _random_grid((2, 3, 5))  # degrees 1, 2, 3
+    table = Table.from_grid(bps, values, method="bspline", name="s3")
+    mesh = np.meshgrid(*bps, indexing="ij")
+    np.testing.assert_allclose(table(*mesh), values, atol=1e-10)
+
+
+def test_bspline_linear_extrapolation_is_first_order_taylor():
+    x = np.linspace(0.0, 2.0, 6)
+    y = np.exp(x)
+    table = Table.from_grid([x], y, method="bspline", extrapolation="linear", name="e")
+    s = ca.SX.sym("s")
+    slope = ca.Function("d", [s], [ca.jacobian(table(s), s)])
+    d_hi = float(slope(2.0))
+    d_lo = float(slope(0.0))
+    assert float(table(2.5)) == pytest.approx(float(table(2.0)) + 0.5 * d_hi, rel=1e-12)
+    assert float(table(-0.4)) == pytest.approx(float(table(0.0)) - 0.4 * d_lo, rel=1e-12)
+    # gradient outside equals the boundary gradient
+    assert float(slope(3.0)) == pytest.approx(d_hi, rel=1e-12)
+    # and clamped version is flat
+    flat = Table.from_grid([x], y, method="bspline", extrapolation="clamp", name="c")
+    assert float(flat(2.5)) == pytest.approx(float(flat(2.0)), rel=1e-14)
+
+
+def test_jacobian_matches_finite_differences():
+    bps, values = _random_grid((4, 3, 5))
+    for method in ("linear", "bspline"):
+        table = Table.from_grid(bps, values, method=method, name="j")
+        x = ca.SX.sym("x", 3)
+        jac = ca.Function("J", [x], [ca.jacobian(table(x[0], x[1], x[2]), x)])
+        for p in _points_around(bps, 8):
+            J = np.array(jac(p)).ravel()
+            h = 1e-6
+            fd = np.array([(table(*(p + h * e)) - table(*(p - h * e))) / (2 * h) for e in np.eye(3)])
+            np.testing.assert_allclose(J, fd, rtol=1e-5, atol=1e-6)
+
+
+def test_jacobian_at_interior_breakpoint_is_a_one_sided_slope():
+    x = np.array([0.0, 1.0, 2.0, 4.0])
+    y = np.array([0.0, 2.0, 3.0, -1.0])
+    table = Table.from_grid([x], y, name="kink")
+    s = ca.SX.sym("s")
+    jac = ca.Function("J", [s], [ca.jacobian(table(s), s)])
+    for k in (1, 2):
+        left = (y[k] - y[k - 1]) / (x[k] - x[k - 1])
+        right = (y[k + 1] - y[k]) / (x[k + 1] - x[k])
+        d = float(jac(x[k]))
+        assert np.isfinite(d)
+        assert d == pytest.approx(left) or d == pytest.approx(right)
+    # at the ends: the boundary cell's slope
+    assert float(jac(x[0])) == pytest.approx(2.0)
+    assert float(jac(x[-1])) == pytest.approx(-2.0)
+
+
+def test_error_extrapolation_numeric_raises_and_symbolic_clamps():
+    x = np.array([0.0, 1.0, 2.0])
+    table = Table.from_grid([x], [0.0, 1.0, 4.0], extrapolation="error", name="CL_alpha", axis_names=["alpha"])
+    assert float(table(1.5)) == pytest.approx(2.5)
+    assert float(table(2.0)) == pytest.approx(4.0)  # the boundary itself is inside
+    with pytest.raises(OutOfRangeError, match=r"'CL_alpha'.*'alpha'.*2\.5"):
+        table(2.5)
+    with pytest.raises(OutOfRangeError, match="outside the tabulated range"):
+        table(np.array([0.5, -0.1]))
+    s = ca.SX.sym("s")
+    f = ca.Function("f", [s], [table(s)])
+    assert float(f(3.0)) == pytest.approx(4.0)  # documented: symbolic input is clamped
+    with pytest.raises(OutOfRangeError):
+        table.check_in_range(3.0)
+    table.check_in_range(np.array([0.0, 2.0]))
+
+
+def test_non_finite_input_raises():
+    table = Table.from_grid([np.array([0.0, 1.0])], [0.0, 1.0], name="t")
+    with pytest.raises(NonFiniteInputError, match="'t'"):
+        table(np.nan)
+
+
+def test_wrong_number_of_inputs_raises():
+    table = Table.from_grid([np.array([0.0, 1.0]), np.array([0.0, 1.0])], np.eye(2), name="t2")
+    with pytest.raises(ShapeError, match="'t2' takes 2 input"):
+        table(0.5)
+
+
+@pytest.mark.parametrize(
+    ("breakpoints", "values", "match"),
+    [
+        ([np.array([0.0, 2.0, 1.0])], [1.0, 2.0, 3.0], r"axis 0: breakpoints must be strictly increasing"),
+        ([np.array([0.0, 0.0, 1.0])], [1.0, 2.0, 3.0], r"axis 0: breakpoints must be strictly increasing"),
+        ([np.array([0.0, 1.0]), np.array([1.0])], np.zeros((2, 1)), r"axis 1: at least 2 breakpoints"),
+        ([np.array([0.0, np.nan])], [1.0, 2.0], r"axis 0: breakpoints must be finite"),
+        ([np.array([[0.0, 1.0]])], [1.0, 2.0], r"axis 0: breakpoints must be 1-D"),
+        ([np.array([0.0, 1.0]), np.array([0.0, 1.0, 2.0])], np.zeros((3, 2)), r"expected \(2, 3\).*axis 0"),
+        ([np.array([0.0, 1.0]), np.array([0.0, 1.0, 2.0])], np.zeros((2, 2)), r"expected \(2, 3\).*axis 1"),
+        ([np.array([0.0, 1.0])], [1.0, np.inf], r"values must be finite"),
+        ([], [], r"at least one breakpoint axis"),
+        ([["a", "b"]], [1.0, 2.0], r"axis 0: breakpoints are not numeric"),
+    ],
+)
+def test_bad_table_data_raises_naming_table_and_axis(breakpoints, values, match):
+    with pytest.raises(TableDataError, match=match) as info:
+        Table.from_grid(breakpoints, values, name="CD_mach")
+    assert "'CD_mach'" in str(info.value)
+
+
+def test_bad_options_raise():
+    bp = [np.array([0.0, 1.0])]
+    with pytest.raises(ModelDefinitionError, match="unknown method 'cubic'"):
+        Table.from_grid(bp, [0.0, 1.0], method="cubic", name="t")
+    with pytest.raises(ModelDefinitionError, match="unknown extrapolation 'zero'"):
+        Table.from_grid(bp, [0.0, 1.0], extrapolation="zero", name="t")
+    with pytest.raises(ModelDefinitionError, match="2 axis names given for 1"):
+        Table.from_grid(bp, [0.0, 1.0], axis_names=("a", "b"), name="t")
+
+
+def test_table_is_frozen_and_data_read_only():
+    bp = np.array([0.0, 1.0])
+    vals = np.array([0.0, 1.0])
+    table = Table.from_grid(bp, vals, name="odd name/with symbols")
+    vals[0] = 5.0  # the table copied its data
+    assert float(table(0.0)) == 0.0
+    with pytest.raises(ValueError):
+        table.values[0] = 1.0
+    with pytest.raises(ValueError):
+        table.breakpoints[0][0] = 1.0
+    with pytest.raises(AttributeError):
+        table.method = "bspline"
+    assert table.domain == ((0.0, 1.0),)
+    assert table.ndim == 1
+    assert "odd name" in repr(table)
+    assert isinstance(table.function, ca.Function)
