@@ -6,7 +6,7 @@ Nondimensionalization (eq. 2.123)
 coefficients drag ``CD``, side force ``CY`` and lift ``CL`` are wind-axes components (eq. 2.109):
 ``C_F,wind = (-CD, CY, -CL)``; the moment coefficients ``Cl`` (roll), ``Cm`` (pitch), ``Cn`` (yaw) are
 body-axes components (eq. 2.105).  The chapter uses one reference length ``l``; here rolling and yawing
-moments use the span ``b`` and the pitching moment the chord ``c`` (pass ``b = c = l`` for the chapter's form).
+moments use the span ``b`` and the pitching moment the chord ``c`` (``b = c = l`` gives the chapter's form).
 
 Nondimensional motion variables
 -------------------------------
@@ -25,7 +25,7 @@ contributions coefficient by coefficient):
   ``C = C0 + sum_k C_k x_k``, including the aerodynamic-inertia terms in ``u_dot``, ``alpha_dot`` and
   ``beta_dot``.  Those rates enter as explicit variables, so a model builder can pass the state derivatives
   as symbols and obtain an implicit model ``E(x) x_dot = f(x, u)``;
-* :class:`TableCoefficients` -- terms ``table(inputs...) [* multiplier]`` from :class:`flightsym.tables.Table`;
+* :class:`TableCoefficients` -- terms ``table(inputs...) [* multiplier]`` of :class:`~flightsym.tables.Table`;
 * :class:`ExpressionCoefficients` -- any callable returning CasADi/numpy expressions per coefficient.
 
 Units: SI (Pa, m^2, m, N, N m, rad, rad/s, m/s).  Everything works on numpy arrays and on CasADi SX/MX.
@@ -115,7 +115,9 @@ def _check_finite(name: str, x: Any) -> None:
     try:
         arr = np.asarray(x, dtype=float)
     except (TypeError, ValueError):
-        raise ModelDefinitionError(f"{name} must be a number, array or CasADi expression, got {x!r}") from None
+        raise ModelDefinitionError(
+            f"{name} must be a number, array or CasADi expression, got {x!r}"
+        ) from None
     if not np.all(np.isfinite(arr)):
         raise NonFiniteInputError(f"{name} must be finite")
 
@@ -334,7 +336,9 @@ class AeroVariables:
         vals = dict(self.values)
         for key, value in vals.items():
             if not isinstance(key, str) or not key:
-                raise ModelDefinitionError(f"aerodynamic variable names must be non-empty strings, got {key!r}")
+                raise ModelDefinitionError(
+                    f"aerodynamic variable names must be non-empty strings, got {key!r}"
+                )
             _check_finite(f"aerodynamic variable {key!r}", value)
         object.__setattr__(self, "values", MappingProxyType(vals))
 
@@ -394,7 +398,13 @@ class AeroVariables:
             u_hat, udot_hat, sigma`` plus the controls and extras.
         """
         p_hat, q_hat, r_hat = nondimensional_rates(p, q, r, airspeed, b, c)
-        values: dict[str, Any] = {"alpha": alpha, "beta": beta, "p_hat": p_hat, "q_hat": q_hat, "r_hat": r_hat}
+        values: dict[str, Any] = {
+            "alpha": alpha,
+            "beta": beta,
+            "p_hat": p_hat,
+            "q_hat": q_hat,
+            "r_hat": r_hat,
+        }
         if alpha_dot is not None:
             values["alphadot_hat"] = alpha_dot * c / (2 * airspeed)
         if beta_dot is not None:
@@ -408,7 +418,9 @@ class AeroVariables:
         for group_name, group in (("control", controls or {}), ("extra variable", extra or {})):
             for key, value in group.items():
                 if key in values:
-                    raise ModelDefinitionError(f"{group_name} {key!r} clashes with a motion variable of that name")
+                    raise ModelDefinitionError(
+                        f"{group_name} {key!r} clashes with a motion variable of that name"
+                    )
                 values[key] = value
         return cls(values=values)
 
@@ -506,7 +518,9 @@ class StabilityDerivatives(CoefficientModel):
             if not isinstance(name, str) or not name.isidentifier():
                 raise ModelDefinitionError(f"control name {name!r} must be a Python identifier")
             if name in MOTION_DERIVATIVES:
-                raise ModelDefinitionError(f"control name {name!r} clashes with a motion-variable derivative suffix")
+                raise ModelDefinitionError(
+                    f"control name {name!r} clashes with a motion-variable derivative suffix"
+                )
         if len(set(controls)) != len(controls):
             raise ModelDefinitionError(f"duplicate control names in {controls}")
         known = _known_derivative_names(controls)
@@ -612,7 +626,9 @@ class TableCoefficients(CoefficientModel):
         terms = tuple(self.terms)
         for t in terms:
             if not isinstance(t, TableTerm):
-                raise ModelDefinitionError(f"TableCoefficients expects TableTerm objects, got {type(t).__name__}")
+                raise ModelDefinitionError(
+                    f"TableCoefficients expects TableTerm objects, got {type(t).__name__}"
+                )
         object.__setattr__(self, "terms", terms)
 
     @property
@@ -654,7 +670,9 @@ class ExpressionCoefficients(CoefficientModel):
     name: str = "expression"
 
     @classmethod
-    def from_callable(cls, function: Callable[[AeroVariables], Any], *, name: str = "expression") -> ExpressionCoefficients:
+    def from_callable(
+        cls, function: Callable[[AeroVariables], Any], *, name: str = "expression"
+    ) -> ExpressionCoefficients:
         """Wrap a callable (see the class docstring)."""
         return cls(function=function, name=name)
 
@@ -698,7 +716,9 @@ class CoefficientSum(CoefficientModel):
             raise ModelDefinitionError("CoefficientSum needs at least one model")
         for m in models:
             if not isinstance(m, CoefficientModel):
-                raise ModelDefinitionError(f"CoefficientSum expects coefficient models, got {type(m).__name__}")
+                raise ModelDefinitionError(
+                    f"CoefficientSum expects coefficient models, got {type(m).__name__}"
+                )
         object.__setattr__(self, "models", models)
 
     def evaluate(self, variables: AeroVariables) -> AeroCoefficients:
@@ -707,4 +727,3 @@ class CoefficientSum(CoefficientModel):
         for m in self.models[1:]:
             total = total + m(variables)
         return total
-

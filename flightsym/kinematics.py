@@ -140,7 +140,9 @@ def _report_lock(seq: str, det: Any, on_singularity: str, tol: float) -> None:
     warnings.warn(msg, GimbalLockWarning, stacklevel=3)
 
 
-def euler_rate_matrix_inverse(seq: str, angles: Any, *, on_singularity: str = "warn", tol: float = 1e-7) -> Any:
+def euler_rate_matrix_inverse(
+    seq: str, angles: Any, *, on_singularity: str = "warn", tol: float = 1e-7
+) -> Any:
     """Inverse of :func:`euler_rate_matrix`: ``d(theta)/dt = E(theta)^-1 omega`` (general form of eq. 2.33).
 
     Parameters
@@ -278,7 +280,7 @@ def mrp_rate(sigma: Any, omega: Any) -> Any:
 
 
 def rodrigues_rate(g: Any, omega: Any) -> Any:
-    """Rodrigues (Gibbs) vector rate ``dg/dt = 1/2 [I + S(g) + g g^T] omega`` (from eq. 2.46, ``g = q_vec/q4``).
+    """Rodrigues (Gibbs) vector rate ``dg/dt = 1/2 [I + S(g) + g g^T] omega`` (eq. 2.46, ``g = q_vec/q4``).
 
     Parameters
     ----------

@@ -345,6 +345,33 @@ class ModelBuilder:
         self.metadata: dict[str, Any] = {}
         self.t = ca.SX.sym("t")
 
+    @classmethod
+    def extend(cls, model: Model, name: str | None = None, description: str | None = None) -> ModelBuilder:
+        """A builder holding ``model``'s signals and equations, to add outputs, noise inputs or equations.
+
+        Sensors attach this way: ``b = ModelBuilder.extend(model); w = b.noise(...); b.output(...)``.
+        The original model is unchanged (models are frozen).
+        """
+        b = cls(name or model.name, model.description if description is None else description,
+                unit_system=model.unit_system)
+        S = model.symbols
+        b.t = S.t
+        pairs = {"states": S.x, "inputs": S.u, "disturbances": S.nu, "noise": S.w, "parameters": S.p}
+        for kind, vec in pairs.items():
+            group = model.group(kind)
+            b._signals[kind] = list(group.signals)
+            b._symbols[kind] = {s.name: vec[i] for i, s in enumerate(group.signals)}
+        b._xdot = {s.name: S.xdot[i] for i, s in enumerate(model.states.signals)}
+        for i, s in enumerate(model.states.signals):
+            b._equations[s.name] = ("implicit", S.F[i]) if model.implicit else ("explicit", S.f[i])
+        for kind, expr in (("outputs", S.h), ("auxiliaries", S.aux)):
+            group = model.group(kind)
+            b._signals[kind] = list(group.signals)
+            b._exprs[kind] = {s.name: expr[i] for i, s in enumerate(group.signals)}
+        b._quaternions = list(model.quaternions)
+        b.metadata = dict(model.metadata)
+        return b
+
     # -- declarations -------------------------------------------------------------------------------
     def _declare(self, kind: str, name: str, unit: str, **kw: Any) -> ca.SX:
         if name in self._symbols[kind]:

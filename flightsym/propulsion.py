@@ -1,4 +1,4 @@
-"""Thrust vector, thrust-deflection torque and propellant mass flow (reference chapter section 2.7, Exercise 2.7).
+"""Thrust vector, thrust-deflection torque and propellant mass flow (chapter section 2.7, Exercise 2.7).
 
 Conventions
 -----------
@@ -9,8 +9,8 @@ Conventions
   ``tau_b = r_b x T_b``; for a nozzle behind the centre of mass (``r_b = (-l, 0, 0)``) deflections produce the
   pitch and yaw control torques of thrust-vector control.
 * Mass flow ``m_dot = -T / v_e`` with effective exhaust speed ``v_e`` (Exercise 2.7), or with the specific
-  impulse ``Isp`` [s] through ``v_e = g0 Isp`` and the standard gravity ``g0 = 9.80665 m/s^2`` (the conventional
-  definition of specific impulse, ISO 80000-3 value of standard acceleration of gravity).
+  impulse ``Isp`` [s] through ``v_e = g0 Isp`` and the standard gravity ``g0 = 9.80665 m/s^2`` (the
+  conventional definition of specific impulse; the ISO 80000-3 standard acceleration of gravity).
 * Units: SI (N, m, s, kg, rad).  Functions work on numpy arrays (vectors ``(..., 3)``) and CasADi SX/MX.
 """
 

@@ -299,7 +299,7 @@ _ELEMENTARY = (C1, C2, C3)
 
 
 def elementary_rotation(axis: int, angle):
-    """Elementary frame rotation ``C_axis(angle)`` about ``axis`` in {1, 2, 3} by ``angle`` [rad] (eqs. 2.25-2.27)."""
+    """Elementary frame rotation ``C_axis(angle)`` for ``axis`` in {1, 2, 3} [rad] (eqs. 2.25-2.27)."""
     if axis not in (1, 2, 3):
         raise RotationError(f"unknown rotation axis {axis!r}: expected 1, 2 or 3")
     return _ELEMENTARY[axis - 1](angle)
@@ -529,11 +529,12 @@ def quat_from_dcm(C: Any, *, orthogonality_tol: float = ORTHOGONALITY_TOL) -> An
 
 
 def quat_multiply(q2: Any, q1: Any) -> Any:
-    """Composition of two attitudes: the quaternion of ``dcm_from_quat(q2) @ dcm_from_quat(q1)`` (eqs. 2.44-2.45).
+    """Compose two attitudes: the quaternion of ``dcm_from_quat(q2) @ dcm_from_quat(q1)`` (eqs. 2.44-2.45).
 
     ``q1`` is the first rotation (reference to intermediate frame) and ``q2`` the second (intermediate to
     body), matching the order of the matrix product; eq. 2.45 with ``q' = q2``, ``q = q1``:
-    ``vec = q4' q + q4 q' - q' x q``, ``scalar = q4' q4 - q' . q``. No normalization or sign change is applied.
+    ``vec = q4' q + q4 q' - q' x q``, ``scalar = q4' q4 - q' . q``. The result is neither normalized nor
+    sign-canonicalized.
 
     Parameters
     ----------
@@ -587,7 +588,8 @@ def quat_from_euler(seq: str, angles: Any) -> Any:
     """Canonical quaternion (``q4 >= 0``) of an Euler-angle sequence.
 
     The product of the elementary quaternions ``[e_a sin(theta/2), cos(theta/2)]`` (eq. 2.35) in the order
-    of the rotation matrices (eq. 2.45), so ``dcm_from_quat(quat_from_euler(seq, a)) == dcm_from_euler(seq, a)``.
+    of the rotation matrices (eq. 2.45), so that
+    ``dcm_from_quat(quat_from_euler(seq, a)) == dcm_from_euler(seq, a)``.
 
     Parameters
     ----------

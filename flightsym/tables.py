@@ -155,10 +155,13 @@ class Table:
     def __post_init__(self) -> None:
         name = self.name
         if self.method not in METHODS:
-            raise ModelDefinitionError(f"table {name!r}: unknown method {self.method!r}; expected one of {METHODS}")
+            raise ModelDefinitionError(
+                f"table {name!r}: unknown method {self.method!r}; expected one of {METHODS}"
+            )
         if self.extrapolation not in EXTRAPOLATIONS:
             raise ModelDefinitionError(
-                f"table {name!r}: unknown extrapolation {self.extrapolation!r}; expected one of {EXTRAPOLATIONS}"
+                f"table {name!r}: unknown extrapolation {self.extrapolation!r}; "
+                f"expected one of {EXTRAPOLATIONS}"
             )
         if len(self.breakpoints) == 0:
             raise TableDataError(f"table {name!r}: at least one breakpoint axis is required")
@@ -167,11 +170,17 @@ class Table:
             try:
                 arr = np.asarray(bp, dtype=float)
             except (TypeError, ValueError) as exc:
-                raise TableDataError(f"table {name!r}, axis {i}: breakpoints are not numeric ({exc})") from None
+                raise TableDataError(
+                    f"table {name!r}, axis {i}: breakpoints are not numeric ({exc})"
+                ) from None
             if arr.ndim != 1:
-                raise TableDataError(f"table {name!r}, axis {i}: breakpoints must be 1-D, got shape {arr.shape}")
+                raise TableDataError(
+                    f"table {name!r}, axis {i}: breakpoints must be 1-D, got shape {arr.shape}"
+                )
             if arr.size < 2:
-                raise TableDataError(f"table {name!r}, axis {i}: at least 2 breakpoints are required, got {arr.size}")
+                raise TableDataError(
+                    f"table {name!r}, axis {i}: at least 2 breakpoints are required, got {arr.size}"
+                )
             if not np.all(np.isfinite(arr)):
                 raise TableDataError(f"table {name!r}, axis {i}: breakpoints must be finite")
             if not np.all(np.diff(arr) > 0):
@@ -188,7 +197,9 @@ class Table:
         except (TypeError, ValueError) as exc:
             raise TableDataError(f"table {name!r}: values are not numeric ({exc})") from None
         if vals.shape != expected:
-            axis = next((i for i in range(min(vals.ndim, ndim)) if vals.shape[i] != expected[i]), min(vals.ndim, ndim))
+            axis = next(
+                (i for i in range(min(vals.ndim, ndim)) if vals.shape[i] != expected[i]), min(vals.ndim, ndim)
+            )
             raise TableDataError(
                 f"table {name!r}: values have shape {vals.shape}, expected {expected} "
                 f"(the breakpoint lengths); first mismatch at axis {axis}"

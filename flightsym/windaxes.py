@@ -15,8 +15,8 @@ Conventions
   components to wind-axes components, so ``C_W`` is :func:`C_wind_from_local`; likewise the chapter's
   ``C_B`` of (eq. 2.114) maps *body* components to *wind* components and is :func:`C_wind_from_body`.
   :func:`C_body_from_wind` is its transpose.
-* ``phi`` is the chapter's **flight-path angle** and ``psi`` its **heading (velocity azimuth)** (eq. 2.48), not
-  Euler roll and yaw.
+* ``phi`` is the chapter's **flight-path angle** and ``psi`` its **heading (velocity azimuth)** (eq. 2.48),
+  not Euler roll and yaw.
 * Angle of attack and sideslip follow the chapter's sequence ``(beta)_3, (-alpha)_2`` (eqs. 2.114-2.118):
   ``v_b = v (cos a cos b, cos a sin b, sin a)``, i.e. ``alpha = asin(W / v)`` and ``beta = atan(V / U)``.
   Note that this differs from the other common convention (``alpha = atan(W/U)``, ``beta = asin(V/v)``);
@@ -94,7 +94,8 @@ def C_wind_from_body(alpha: Any, beta: Any) -> Any:
     """Rotation from body to wind-axes components, the chapter's ``C_B`` (eqs. 2.114-2.115).
 
     ``C_B = C2(-alpha) C3(beta)``: the wind axes follow from the body axes by the sequence
-    ``(beta)_3, (-alpha)_2``.  With ``alpha = beta = 0`` the body axes are the stability axes of section 2.7.2.1.
+    ``(beta)_3, (-alpha)_2``.  With ``alpha = beta = 0`` the body axes are the stability axes of
+    section 2.7.2.1.
 
     Parameters
     ----------
@@ -152,7 +153,9 @@ def _check_positive_airspeed(U: Any, V: Any, W: Any) -> None:
     if not all(np.all(np.isfinite(a)) for a in arrays):
         raise NonFiniteInputError("body velocity (U, V, W) must be finite to define alpha and beta")
     if np.any(airspeed(*arrays) <= 0.0):
-        raise OutOfRangeError("airspeed must be > 0 to define alpha and beta; got a zero body velocity (U, V, W)")
+        raise OutOfRangeError(
+            "airspeed must be > 0 to define alpha and beta; got a zero body velocity (U, V, W)"
+        )
 
 
 def alpha_beta(U: Any, V: Any, W: Any) -> tuple[Any, Any]:

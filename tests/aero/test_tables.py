@@ -151,7 +151,9 @@ def test_jacobian_at_interior_breakpoint_is_a_one_sided_slope():
 
 def test_error_extrapolation_numeric_raises_and_symbolic_clamps():
     x = np.array([0.0, 1.0, 2.0])
-    table = Table.from_grid([x], [0.0, 1.0, 4.0], extrapolation="error", name="CL_alpha", axis_names=["alpha"])
+    table = Table.from_grid(
+        [x], [0.0, 1.0, 4.0], extrapolation="error", name="CL_alpha", axis_names=["alpha"]
+    )
     assert float(table(1.5)) == pytest.approx(2.5)
     assert float(table(2.0)) == pytest.approx(4.0)  # the boundary itself is inside
     with pytest.raises(OutOfRangeError, match=r"'CL_alpha'.*'alpha'.*2\.5"):

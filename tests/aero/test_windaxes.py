@@ -124,7 +124,9 @@ def test_alpha_beta_batched_and_symbolic_agree():
     # symbolic body velocity vs numpy
     s = ca.SX.sym("s", 3)
     g = ca.Function("bv", [s], [wa.body_velocity(s[0], s[1], s[2])])
-    np.testing.assert_allclose(np.array(g([90.0, 0.1, -0.2])).ravel(), wa.body_velocity(90.0, 0.1, -0.2), atol=1e-12)
+    np.testing.assert_allclose(
+        np.array(g([90.0, 0.1, -0.2])).ravel(), wa.body_velocity(90.0, 0.1, -0.2), atol=1e-12
+    )
 
 
 def test_zero_airspeed_raises_named_error():
@@ -171,7 +173,9 @@ def test_lift_in_body_axes_without_sideslip():
     # Textbook closed form for beta = 0: lift contributes X = L sin(alpha), Z = -L cos(alpha).
     alpha = 0.2
     np.testing.assert_allclose(
-        wa.aero_force_body(0.0, 0.0, 100.0, alpha, 0.0), [100 * math.sin(alpha), 0.0, -100 * math.cos(alpha)], atol=1e-12
+        wa.aero_force_body(0.0, 0.0, 100.0, alpha, 0.0),
+        [100 * math.sin(alpha), 0.0, -100 * math.cos(alpha)],
+        atol=1e-12,
     )
 
 
@@ -193,9 +197,10 @@ def _C_local_from_planet(delta, lam):
 def _derived_wind_acceleration():
     """Inertial acceleration in wind axes derived from the position kinematics, as a CasADi Function.
 
-    State ``x = (r, delta, lambda, v, phi, psi, t)``.  The planet frame turns at ``Omega`` about ``K`` relative
-    to an inertial frame, so inertial components are ``C3(-Omega t)`` times planet components.  Position
-    kinematics (eqs. 2.54-2.56) give the rates of ``(r, delta, lambda)``; ``v_dot, phi_dot, psi_dot`` are free.
+    State ``x = (r, delta, lambda, v, phi, psi, t)``.  The planet frame turns at ``Omega`` about ``K``
+    relative to an inertial frame, so inertial components are ``C3(-Omega t)`` times planet components.
+    Position kinematics (eqs. 2.54-2.56) give the rates of ``(r, delta, lambda)``; ``v_dot, phi_dot,
+    psi_dot`` are free.
     """
     r, delta, lam, v, phi, psi, t = (ca.SX.sym(n) for n in ("r", "delta", "lam", "v", "phi", "psi", "t"))
     v_dot, phi_dot, psi_dot, Omega = (ca.SX.sym(n) for n in ("v_dot", "phi_dot", "psi_dot", "Omega"))
@@ -239,7 +244,9 @@ def test_wind_axes_acceleration_matches_symbolic_derivation():
         np.testing.assert_allclose(closed, derived, rtol=0, atol=1e-9 * scale)
         # the helper kinematics reproduce the inertial velocity (eqs. 2.48, 2.53)
         v_rel = v * np.array([math.sin(phi), math.cos(phi) * math.sin(psi), math.cos(phi) * math.cos(psi)])
-        np.testing.assert_allclose(v_local, v_rel + [0.0, Omega * r * math.cos(delta), 0.0], rtol=1e-12, atol=1e-9)
+        np.testing.assert_allclose(
+            v_local, v_rel + [0.0, Omega * r * math.cos(delta), 0.0], rtol=1e-12, atol=1e-9
+        )
 
 
 def test_wind_axes_acceleration_numpy_batch_matches_casadi():

@@ -177,3 +177,29 @@ def test_compiled_functions_have_named_io():
     assert m.functions.h.name_in() == ["x", "u", "nu", "w", "p", "t"]
     out = m.functions.f(x=[1, 0], u=[0], nu=[0], p=[4, 2], t=0)
     np.testing.assert_allclose(np.asarray(out["xdot"]).ravel(), [0.0, -2.0])
+
+
+def test_extend_adds_outputs_without_touching_original():
+    base = spring_model()
+    b = ModelBuilder.extend(base, name="spring_with_sensor")
+    noise = b.noise("v_noise", "m/s", "velocity sensor noise")
+    b.output("v_meas", b.symbol("v") + noise, "m/s")
+    ext = b.build()
+    assert ext.outputs.names == ("x_meas", "acc", "v_meas")
+    assert base.outputs.names == ("x_meas", "acc")
+    np.testing.assert_allclose(ext.state_derivative([1.0, 2.0], [3.0]), base.state_derivative([1.0, 2.0], [3.0]))
+    np.testing.assert_allclose(ext.output([1.0, 2.0], [3.0], w=[0.0, 0.5])[2], 2.5)
+
+
+def test_extend_implicit_model():
+    b = ModelBuilder("implicit")
+    a = b.state("a")
+    q = b.state("q")
+    b.set_derivative("a", q)
+    b.set_residual("q", b.derivative("q") + a + 0.5 * b.derivative("a"))
+    m = b.build()
+    e = ModelBuilder.extend(m)
+    e.output("a_out", e.symbol("a"))
+    m2 = e.build()
+    assert m2.implicit
+    np.testing.assert_allclose(m2.state_derivative([1.0, 2.0]), m.state_derivative([1.0, 2.0]))

@@ -1,0 +1,39 @@
+"""The README Quickstart stays true: two commands, and .ci/run runs the test command verbatim."""
+
+import re
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def quickstart_commands():
+    text = (ROOT / "README.md").read_text()
+    section = text.split("## Quickstart", 1)[1].split("\n## ", 1)[0]
+    return re.findall(r"```bash\n(.*?)\n```", section, flags=re.S)
+
+
+def test_quickstart_has_exactly_two_commands():
+    cmds = quickstart_commands()
+    assert len(cmds) == 2, cmds
+    assert "flightsym demo" in cmds[0]
+    assert "pytest" in cmds[1] and "[test]" in cmds[1]
+
+
+def test_ci_runs_readme_test_command_verbatim():
+    ci = (ROOT / ".ci" / "run").read_text()
+    test_cmd = quickstart_commands()[1].strip()
+    assert any(line.strip() == test_cmd for line in ci.splitlines()), test_cmd
+    assert "venv" in ci and "set -e" in ci
+
+
+def test_notebooks_have_no_committed_outputs():
+    import json
+
+    notebooks = sorted((ROOT / "notebooks").glob("*.ipynb"))
+    assert notebooks
+    for nb in notebooks:
+        data = json.loads(nb.read_text())
+        for cell in data["cells"]:
+            if cell["cell_type"] == "code":
+                assert not cell.get("outputs"), f"{nb.name} has committed outputs"
+                assert cell.get("execution_count") is None, f"{nb.name} has execution counts"
