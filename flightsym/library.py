@@ -49,7 +49,9 @@ def _module(name: str) -> ModuleType:
     folder = models_directory() / name
     path = folder / "model.py"
     if not path.is_file():
-        raise ModelNotFoundError(f"no bundled model called {name!r}; available: {', '.join(_names()) or 'none'}")
+        raise ModelNotFoundError(
+            f"no bundled model called {name!r}; available: {', '.join(_names()) or 'none'}"
+        )
     mod_name = f"flightsym._bundled.{name}"
     if mod_name in sys.modules:
         return sys.modules[mod_name]

@@ -203,7 +203,9 @@ class Model:
         return replace(self, parameters=SignalGroup("parameters", tuple(sigs)))
 
     # -- value conversion ---------------------------------------------------------------------------
-    def parameter_vector(self, p: Mapping[str, float] | Sequence[float] | np.ndarray | None = None) -> np.ndarray:
+    def parameter_vector(
+        self, p: Mapping[str, float] | Sequence[float] | np.ndarray | None = None
+    ) -> np.ndarray:
         """Parameter values in declared order: defaults overridden by ``p`` (a partial mapping or a full array)."""
         return self.parameters.vector(p, base=self.parameters.defaults, partial=True, allow_batch=True)
 
@@ -274,8 +276,10 @@ class Model:
         """E = ∂F/∂(dζ/dt) at a point (the identity for explicit models), shape ``(nx, nx)``."""
         vals = {"x": x, "u": u, "nu": nu, "p": p, "t": t}
         out = self.functions.E.call(
-            [ca.DM(self.vector(_GROUP_OF_ARG[a], vals[a], allow_batch=False)) if a != "t" else ca.DM(t)
-             for a in ARGUMENT_GROUPS["E"]]
+            [
+                ca.DM(self.vector(_GROUP_OF_ARG[a], vals[a], allow_batch=False)) if a != "t" else ca.DM(t)
+                for a in ARGUMENT_GROUPS["E"]
+            ]
         )[0]
         return np.asarray(ca.densify(out), dtype=float)
 
@@ -285,7 +289,9 @@ class Model:
         return {
             "xdot": self.named("states", xdot),
             "outputs": self.named("outputs", self.output(x, u, nu, w, p, t)) if self.ny else {},
-            "auxiliaries": self.named("auxiliaries", self.auxiliary(x, u, nu, p, t)) if len(self.auxiliaries) else {},
+            "auxiliaries": self.named("auxiliaries", self.auxiliary(x, u, nu, p, t))
+            if len(self.auxiliaries)
+            else {},
         }
 
     def describe(self) -> str:
@@ -352,8 +358,11 @@ class ModelBuilder:
         Sensors attach this way: ``b = ModelBuilder.extend(model); w = b.noise(...); b.output(...)``.
         The original model is unchanged (models are frozen).
         """
-        b = cls(name or model.name, model.description if description is None else description,
-                unit_system=model.unit_system)
+        b = cls(
+            name or model.name,
+            model.description if description is None else description,
+            unit_system=model.unit_system,
+        )
         S = model.symbols
         b.t = S.t
         pairs = {"states": S.x, "inputs": S.u, "disturbances": S.nu, "noise": S.w, "parameters": S.p}
@@ -389,13 +398,27 @@ class ModelBuilder:
             self._xdot[name] = ca.SX.sym(f"d{name}_dt")
         return sym
 
-    def state(self, name: str, unit: str = "1", description: str = "", *, lower: float = -math.inf,
-              upper: float = math.inf) -> ca.SX:
+    def state(
+        self,
+        name: str,
+        unit: str = "1",
+        description: str = "",
+        *,
+        lower: float = -math.inf,
+        upper: float = math.inf,
+    ) -> ca.SX:
         """Declare a state ζ_i."""
         return self._declare("states", name, unit, description=description, lower=lower, upper=upper)
 
-    def input(self, name: str, unit: str = "1", description: str = "", *, lower: float = -math.inf,
-              upper: float = math.inf) -> ca.SX:
+    def input(
+        self,
+        name: str,
+        unit: str = "1",
+        description: str = "",
+        *,
+        lower: float = -math.inf,
+        upper: float = math.inf,
+    ) -> ca.SX:
         """Declare a control input u_i (eq. 2.67)."""
         return self._declare("inputs", name, unit, description=description, lower=lower, upper=upper)
 
@@ -407,8 +430,17 @@ class ModelBuilder:
         """Declare a measurement-noise input w_i of the output equation (eq. 2.69)."""
         return self._declare("noise", name, unit, description=description)
 
-    def parameter(self, name: str, default: float, unit: str = "1", description: str = "", *,
-                  source: str = "", lower: float = -math.inf, upper: float = math.inf) -> ca.SX:
+    def parameter(
+        self,
+        name: str,
+        default: float,
+        unit: str = "1",
+        description: str = "",
+        *,
+        source: str = "",
+        lower: float = -math.inf,
+        upper: float = math.inf,
+    ) -> ca.SX:
         """Declare a parameter with its default value (overridable per call)."""
         if default is None:
             raise ModelDefinitionError(f"{self.name}: parameter {name!r} needs a default value")
@@ -417,8 +449,16 @@ class ModelBuilder:
             raise ModelDefinitionError(
                 f"{self.name}: parameter {name!r} default {d} lies outside [{lower}, {upper}]"
             )
-        return self._declare("parameters", name, unit, description=description, default=d, source=source,
-                             lower=lower, upper=upper)
+        return self._declare(
+            "parameters",
+            name,
+            unit,
+            description=description,
+            default=d,
+            source=source,
+            lower=lower,
+            upper=upper,
+        )
 
     def _many(self, fn: Callable[..., ca.SX], names: Iterable[str], *args: Any, **kw: Any) -> ca.SX:
         return ca.vertcat(*[fn(n, *args, **kw) for n in names])
@@ -492,7 +532,9 @@ class ModelBuilder:
             raise ModelDefinitionError(f"{self.name}: duplicate {GROUP_KINDS[kind]} {name!r}")
         e = ca.SX(expr) if not isinstance(expr, ca.SX) else expr
         if e.numel() != 1:
-            raise ShapeError(f"{self.name}: {GROUP_KINDS[kind]} {name!r} must be a scalar, got shape {e.shape}")
+            raise ShapeError(
+                f"{self.name}: {GROUP_KINDS[kind]} {name!r} must be a scalar, got shape {e.shape}"
+            )
         self._signals[kind].append(Signal(name, unit, description=description))
         self._exprs[kind][name] = e
 
@@ -563,10 +605,14 @@ class ModelBuilder:
         syms = ModelSymbols(xdot=xdot, x=x, u=u, nu=nu, w=w, p=p, t=t, F=F, f=f, h=h, aux=aux, E=E)
         names_in = {"xdot": "xdot", "x": "x", "u": "u", "nu": "nu", "w": "w", "p": "p", "t": "t"}
         fns = ModelFunctions(
-            F=ca.Function(f"{self.name}_F", syms.args("F"), [F], [names_in[a] for a in ARGUMENT_GROUPS["F"]], ["F"]),
+            F=ca.Function(
+                f"{self.name}_F", syms.args("F"), [F], [names_in[a] for a in ARGUMENT_GROUPS["F"]], ["F"]
+            ),
             f=ca.Function(f"{self.name}_f", syms.args("f"), [f], list(ARGUMENT_GROUPS["f"]), ["xdot"]),
             h=ca.Function(f"{self.name}_h", syms.args("h"), [h], list(ARGUMENT_GROUPS["h"]), ["y"]),
-            aux=ca.Function(f"{self.name}_aux", syms.args("aux"), [aux], list(ARGUMENT_GROUPS["aux"]), ["aux"]),
+            aux=ca.Function(
+                f"{self.name}_aux", syms.args("aux"), [aux], list(ARGUMENT_GROUPS["aux"]), ["aux"]
+            ),
             E=ca.Function(f"{self.name}_E", syms.args("E"), [E], list(ARGUMENT_GROUPS["E"]), ["E"]),
         )
         groups = {k: SignalGroup(k, tuple(v)) for k, v in self._signals.items()}

@@ -42,8 +42,9 @@ class OperatingPoint:
     units: Mapping[str, str] = field(repr=False, default_factory=dict)
 
     @classmethod
-    def from_model(cls, model: Model, x: Any, u: Any = None, nu: Any = None, p: Any = None,
-                   t: float = 0.0) -> OperatingPoint:
+    def from_model(
+        cls, model: Model, x: Any, u: Any = None, nu: Any = None, p: Any = None, t: float = 0.0
+    ) -> OperatingPoint:
         """Validate named (or ordered) values against ``model`` and evaluate f and h there."""
         xv = model.states.vector(x)
         uv = model.vector("inputs", u, allow_batch=False)
@@ -53,7 +54,9 @@ class OperatingPoint:
             raise ValueError("an operating point takes one parameter set, not a batch")
         xdot = model.state_derivative(xv, uv, nuv, pv, t)
         y = model.output(xv, uv, nuv, None, pv, t) if model.ny else np.zeros(0)
-        names = {k: model.group(k).names for k in ("states", "inputs", "disturbances", "parameters", "outputs")}
+        names = {
+            k: model.group(k).names for k in ("states", "inputs", "disturbances", "parameters", "outputs")
+        }
         for arr in (xv, uv, nuv, pv, xdot, y):
             arr.setflags(write=False)
         return cls(model.name, xv, uv, nuv, pv, float(t), xdot, y, names, model.units())
@@ -98,6 +101,13 @@ class OperatingPoint:
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready representation (names -> numbers)."""
-        return {"model": self.model_name, "t": self.t, "states": self.states, "inputs": self.inputs,
-                "disturbances": self.disturbances, "parameters": self.parameters, "outputs": self.outputs,
-                "state_derivatives": self.state_derivatives}
+        return {
+            "model": self.model_name,
+            "t": self.t,
+            "states": self.states,
+            "inputs": self.inputs,
+            "disturbances": self.disturbances,
+            "parameters": self.parameters,
+            "outputs": self.outputs,
+            "state_derivatives": self.state_derivatives,
+        }

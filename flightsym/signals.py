@@ -232,7 +232,9 @@ class SignalGroup:
                 raise ShapeError(f"{self.kind}: cannot convert {type(values).__name__} to numbers") from exc
             if arr.ndim == 0 and n == 1:
                 arr = arr.reshape(1)
-            ok = (arr.ndim == 1 and arr.shape[0] == n) or (allow_batch and arr.ndim == 2 and arr.shape[1] == n)
+            ok = (arr.ndim == 1 and arr.shape[0] == n) or (
+                allow_batch and arr.ndim == 2 and arr.shape[1] == n
+            )
             if not ok:
                 expect = f"({n},)" + (f" or (N, {n})" if allow_batch else "")
                 raise ShapeError(

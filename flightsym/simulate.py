@@ -52,14 +52,22 @@ class Trajectory:
 
     def __getitem__(self, name: str) -> np.ndarray:
         m = self.model
-        for kind, arr in (("states", self.x), ("inputs", self.u), ("disturbances", self.nu), ("outputs", self.y)):
+        for kind, arr in (
+            ("states", self.x),
+            ("inputs", self.u),
+            ("disturbances", self.nu),
+            ("outputs", self.y),
+        ):
             group = m.group(kind)
             if name in group:
                 return arr[:, group.index(name)]
         from flightsym.errors import UnknownSignalError
 
-        raise UnknownSignalError(name, "trajectory signal",
-                                 m.states.names + m.inputs.names + m.disturbances.names + m.outputs.names)
+        raise UnknownSignalError(
+            name,
+            "trajectory signal",
+            m.states.names + m.inputs.names + m.disturbances.names + m.outputs.names,
+        )
 
     @property
     def final_state(self) -> dict[str, float]:
@@ -88,7 +96,9 @@ class Trajectory:
 
 def _interp(ts: np.ndarray, values: np.ndarray, t: Any, kind: str) -> np.ndarray:
     tq = np.asarray(t, dtype=float)
-    if np.any(tq < ts[0] - 1e-12 * max(1.0, abs(ts[0]))) or np.any(tq > ts[-1] + 1e-12 * max(1.0, abs(ts[-1]))):
+    if np.any(tq < ts[0] - 1e-12 * max(1.0, abs(ts[0]))) or np.any(
+        tq > ts[-1] + 1e-12 * max(1.0, abs(ts[-1]))
+    ):
         raise SpecificationError(f"time {t} lies outside the trajectory span [{ts[0]}, {ts[-1]}]")
     if values.shape[1] == 0:
         return np.zeros(tq.shape + (0,))
@@ -166,7 +176,9 @@ def simulate(
     return Trajectory(**traj, wall_time=_time.perf_counter() - start)
 
 
-def _outputs(model: Model, x: np.ndarray, u: np.ndarray, nu: np.ndarray, pv: np.ndarray, ts: np.ndarray) -> np.ndarray:
+def _outputs(
+    model: Model, x: np.ndarray, u: np.ndarray, nu: np.ndarray, pv: np.ndarray, ts: np.ndarray
+) -> np.ndarray:
     if not model.ny:
         return np.zeros((len(ts), 0))
     return model.output(x, u, nu, None, pv, ts)
@@ -180,13 +192,13 @@ def _simulate_casadi(model, x0v, u, nu, pv, ts, method, rtol, atol, max_step) ->
     t_abs = tau + ts[0]
     uu = _time_signal(us, u_var, ts, t_abs, "u")
     nn = _time_signal(nus, nu_var, ts, t_abs, "nu")
-    rhs = ca.substitute(
-        ca.substitute(ca.substitute(S.f, S.u, uu), S.nu, nn), S.t, t_abs
-    )
+    rhs = ca.substitute(ca.substitute(ca.substitute(S.f, S.u, uu), S.nu, nn), S.t, t_abs)
     dae = {"x": S.x, "p": S.p, "t": tau, "ode": rhs}
     plugin = {"cvodes": "cvodes", "cvodes-adams": "cvodes", "idas": "idas"}.get(method)
     if plugin is None:
-        raise SpecificationError(f"unknown integration method {method!r}; use cvodes, cvodes-adams, idas or scipy")
+        raise SpecificationError(
+            f"unknown integration method {method!r}; use cvodes, cvodes-adams, idas or scipy"
+        )
     opts: dict[str, Any] = {"abstol": atol, "reltol": rtol, "max_num_steps": 200000}
     if method == "cvodes-adams":
         opts["linear_multistep_method"] = "adams"
@@ -197,13 +209,24 @@ def _simulate_casadi(model, x0v, u, nu, pv, ts, method, rtol, atol, max_step) ->
         integ = ca.integrator("sim", plugin, dae, 0.0, list(ts[1:] - ts[0]), opts)
         res = integ(x0=x0v, p=pv)
     except RuntimeError as exc:
-        raise SimulationError(f"{model.name}: integration failed ({method}): {str(exc).splitlines()[-1]}") from None
+        raise SimulationError(
+            f"{model.name}: integration failed ({method}): {str(exc).splitlines()[-1]}"
+        ) from None
     xs = np.vstack([x0v, np.asarray(res["xf"], dtype=float).T])
     if not np.all(np.isfinite(xs)):
         raise SimulationError(f"{model.name}: the integration produced non-finite states")
     stats = dict(integ.stats()) if hasattr(integ, "stats") else {}
-    return {"model": model, "t": ts, "x": xs, "u": us, "nu": nus, "y": _outputs(model, xs, us, nus, pv, ts),
-            "p": pv, "method": method, "stats": {k: v for k, v in stats.items() if isinstance(v, (int, float))}}
+    return {
+        "model": model,
+        "t": ts,
+        "x": xs,
+        "u": us,
+        "nu": nus,
+        "y": _outputs(model, xs, us, nus, pv, ts),
+        "p": pv,
+        "method": method,
+        "stats": {k: v for k, v in stats.items() if isinstance(v, (int, float))},
+    }
 
 
 def _time_signal(samples: np.ndarray, varying: bool, ts: np.ndarray, t_abs: ca.SX, name: str) -> ca.SX:
@@ -236,12 +259,31 @@ def _simulate_scipy(model, x0v, u, nu, pv, ts, method, rtol, atol, max_step) -> 
         return np.asarray(f(x, ufn(t, x), nufn(t, x), pv, t), dtype=float).ravel()
 
     scipy_method = method.split("-", 1)[1] if method.startswith("scipy-") else "DOP853"
-    sol = scipy.integrate.solve_ivp(rhs, (ts[0], ts[-1]), x0v, method=scipy_method, t_eval=ts, rtol=rtol,
-                                    atol=atol, max_step=max_step if max_step else np.inf)
+    sol = scipy.integrate.solve_ivp(
+        rhs,
+        (ts[0], ts[-1]),
+        x0v,
+        method=scipy_method,
+        t_eval=ts,
+        rtol=rtol,
+        atol=atol,
+        max_step=max_step if max_step else np.inf,
+    )
     if not sol.success:
         raise SimulationError(f"{model.name}: integration failed ({scipy_method}): {sol.message}")
     xs = sol.y.T
     us = np.array([ufn(ti, xi) for ti, xi in zip(ts, xs, strict=True)]).reshape(len(ts), model.nu)
-    nus = np.array([nufn(ti, xi) for ti, xi in zip(ts, xs, strict=True)]).reshape(len(ts), len(model.disturbances))
-    return {"model": model, "t": ts, "x": xs, "u": us, "nu": nus, "y": _outputs(model, xs, us, nus, pv, ts),
-            "p": pv, "method": f"scipy-{scipy_method}", "stats": {"nfev": int(sol.nfev)}}
+    nus = np.array([nufn(ti, xi) for ti, xi in zip(ts, xs, strict=True)]).reshape(
+        len(ts), len(model.disturbances)
+    )
+    return {
+        "model": model,
+        "t": ts,
+        "x": xs,
+        "u": us,
+        "nu": nus,
+        "y": _outputs(model, xs, us, nus, pv, ts),
+        "p": pv,
+        "method": f"scipy-{scipy_method}",
+        "stats": {"nfev": int(sol.nfev)},
+    }

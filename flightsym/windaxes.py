@@ -267,7 +267,8 @@ def wind_axes_acceleration(
 
     Valid for a spherical planet rotating uniformly at ``Omega`` about its polar axis ``K``, with the
     planet-relative velocity described by ``(v, phi, psi)`` (eq. 2.48).  Setting ``Omega = 0`` gives the
-    non-rotating-planet form used in stability and control work.
+    non-rotating-planet form used in stability and control work.  Like the longitude rate (eq. 2.56) it is
+    singular at the poles, ``|delta| = pi/2``.
 
     Parameters
     ----------

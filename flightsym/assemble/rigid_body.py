@@ -35,7 +35,9 @@ def attitude_states(b: ModelBuilder, attitude: str) -> tuple[ca.SX, ca.SX]:
     if attitude == "quaternion":
         q = b.quaternion_states(_QUAT_NAMES, "attitude quaternion, vector part first (eq. 2.34)")
         return q, rotations.dcm_from_quat(q)
-    angles = b.states(EULER_ANGLE_NAMES, "rad", f"Euler angles of the {attitude} sequence, first rotation first")
+    angles = b.states(
+        EULER_ANGLE_NAMES, "rad", f"Euler angles of the {attitude} sequence, first rotation first"
+    )
     return angles, rotations.dcm_from_euler(attitude, angles)
 
 
@@ -81,9 +83,13 @@ def rigid_body_model(
     if gravity not in ("none", "uniform", "central"):
         raise ModelDefinitionError(f"gravity must be 'none', 'uniform' or 'central', got {gravity!r}")
 
-    b = ModelBuilder(name, f"rigid body, {attitude} attitude, {frame} frame, gravity {gravity}", unit_system=units)
+    b = ModelBuilder(
+        name, f"rigid body, {attitude} attitude, {frame} frame, gravity {gravity}", unit_system=units
+    )
     r = b.states(("x", "y", "z"), lab["length"], "position of the centre of mass, reference axes")
-    v = b.states(("vx", "vy", "vz"), lab["velocity"], "inertial velocity of the centre of mass, reference axes")
+    v = b.states(
+        ("vx", "vy", "vz"), lab["velocity"], "inertial velocity of the centre of mass, reference axes"
+    )
     omega = b.states(("P", "Q", "R"), "rad/s", "body angular velocity, body axes")
     xi, C = attitude_states(b, attitude)
 
@@ -113,24 +119,39 @@ def rigid_body_model(
         J_rate = None
     H_R = None
     if rotors:
-        H_R = ca.vertcat(*[b.parameter(n, 0.0, lab["angular_momentum"], f"rotor angular momentum, body {n[-1]} axis")
-                           for n in ("HRx", "HRy", "HRz")])
+        H_R = ca.vertcat(
+            *[
+                b.parameter(n, 0.0, lab["angular_momentum"], f"rotor angular momentum, body {n[-1]} axis")
+                for n in ("HRx", "HRy", "HRz")
+            ]
+        )
 
     Omega_r = ca.vertcat(0, 0, 0)
     if frame == "rotating":
-        Omega = b.parameter("Omega", 7.292115e-5, "rad/s", "rotation rate of the reference frame about its z axis")
+        Omega = b.parameter(
+            "Omega", 7.292115e-5, "rad/s", "rotation rate of the reference frame about its z axis"
+        )
         Omega_r = ca.vertcat(0, 0, Omega)
 
     F_b = F_c + F_d
     tau_b = tau_c + tau_d
     F_r = ca.mtimes(C.T, F_b)
     if gravity == "uniform":
-        g_r = ca.vertcat(*[b.parameter(n, 0.0, lab["acceleration"], f"gravity, reference {n[-1]} axis")
-                           for n in ("gx", "gy", "gz")])
+        g_r = ca.vertcat(
+            *[
+                b.parameter(n, 0.0, lab["acceleration"], f"gravity, reference {n[-1]} axis")
+                for n in ("gx", "gy", "gz")
+            ]
+        )
         F_r = F_r + m * g_r
     elif gravity == "central":
-        mu = b.parameter("mu", 3.986004418e14 if units == "SI" else 1.4076539e16, lab["mu"],
-                         "gravitational parameter of the central body", lower=0.0)
+        mu = b.parameter(
+            "mu",
+            3.986004418e14 if units == "SI" else 1.4076539e16,
+            lab["mu"],
+            "gravitational parameter of the central body",
+            lower=0.0,
+        )
         F_r = F_r - m * mu * r / ca.norm_2(r) ** 3
 
     b.set_derivative(("x", "y", "z"), rigidbody.position_rate_rotating_frame(v, r, Omega_r))
@@ -143,8 +164,15 @@ def rigid_body_model(
     H_b = rigidbody.angular_momentum(J, omega, H_R)
     H_r = ca.mtimes(C.T, H_b)
     for i, ax in enumerate("xyz"):
-        b.output(f"H{ax}", H_r[i], lab["angular_momentum"], f"angular momentum (rotors included), reference {ax} axis")
-    b.output("T_rot", rigidbody.rotational_kinetic_energy(J, omega), lab["energy"], "rotational kinetic energy")
+        b.output(
+            f"H{ax}",
+            H_r[i],
+            lab["angular_momentum"],
+            f"angular momentum (rotors included), reference {ax} axis",
+        )
+    b.output(
+        "T_rot", rigidbody.rotational_kinetic_energy(J, omega), lab["energy"], "rotational kinetic energy"
+    )
     b.output("speed", ca.norm_2(v), lab["velocity"], "inertial speed of the centre of mass")
     for i, ax in enumerate("xyz"):
         b.auxiliary(f"F{ax}_b", F_b[i], lab["force"], f"net non-gravitational force, body {ax} axis")

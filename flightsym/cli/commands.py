@@ -79,7 +79,8 @@ def _models(sub: Any) -> None:
 @register
 def _info(sub: Any) -> None:
     p = sub.add_parser(
-        "info", help="signals, units, parameters and sources of a model",
+        "info",
+        help="signals, units, parameters and sources of a model",
         description="Show a model's signals, units, parameters and sources.",
         epilog="example: flightsym info rigid_body --option attitude=321",
     )
@@ -92,16 +93,27 @@ def _info(sub: Any) -> None:
             groups = {}
             for kind in ("states", "inputs", "disturbances", "noise", "parameters", "outputs"):
                 groups[kind] = [
-                    {"name": s.name, "unit": s.unit, "description": s.description,
-                     **({"default": s.default} if s.default is not None else {}),
-                     **({"lower": s.lower} if math.isfinite(s.lower) else {}),
-                     **({"upper": s.upper} if math.isfinite(s.upper) else {}),
-                     **({"source": s.source} if s.source else {})}
+                    {
+                        "name": s.name,
+                        "unit": s.unit,
+                        "description": s.description,
+                        **({"default": s.default} if s.default is not None else {}),
+                        **({"lower": s.lower} if math.isfinite(s.lower) else {}),
+                        **({"upper": s.upper} if math.isfinite(s.upper) else {}),
+                        **({"source": s.source} if s.source else {}),
+                    }
                     for s in model.group(kind)
                 ]
-            emit_json({"model": model.name, "description": model.description, "implicit": model.implicit,
-                       "unit_system": model.unit_system, **groups,
-                       "metadata": {k: str(v) for k, v in model.metadata.items()}})
+            emit_json(
+                {
+                    "model": model.name,
+                    "description": model.description,
+                    "implicit": model.implicit,
+                    "unit_system": model.unit_system,
+                    **groups,
+                    "metadata": {k: str(v) for k, v in model.metadata.items()},
+                }
+            )
         else:
             print(model.describe())
         return 0
@@ -111,8 +123,11 @@ def _info(sub: Any) -> None:
 
 @register
 def _demo(sub: Any) -> None:
-    p = sub.add_parser("demo", help="the main job: a worked example end to end",
-                       description="Run the flightsym demonstration.")
+    p = sub.add_parser(
+        "demo",
+        help="the main job: a worked example end to end",
+        description="Run the flightsym demonstration.",
+    )
     p.add_argument("--json", action="store_true", help="print one JSON object")
 
     def run(args: argparse.Namespace) -> int:

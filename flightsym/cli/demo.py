@@ -25,12 +25,22 @@ def run(*, json_output: bool = False) -> int:
     if json_output:
         from flightsym.cli.commands import emit_json
 
-        emit_json({"model": model.name, "t_final": float(t[-1]), "final_state": traj.final_state,
-                   "angular_momentum_drift": drift_H, "energy_drift": drift_T})
+        emit_json(
+            {
+                "model": model.name,
+                "t_final": float(t[-1]),
+                "final_state": traj.final_state,
+                "angular_momentum_drift": drift_H,
+                "energy_drift": drift_T,
+            }
+        )
         return 0
     print(f"flightsym demo: torque-free rigid body ({model.name}), J = diag(100, 150, 220), Jxz = -5 kg m^2")
-    rows = [[f"{ti:.0f}", *(traj[n][i] for n in ("P", "Q", "R", "q1", "q2", "q3", "q4"))]
-            for i, ti in enumerate(t) if i % 40 == 0]
+    rows = [
+        [f"{ti:.0f}", *(traj[n][i] for n in ("P", "Q", "R", "q1", "q2", "q3", "q4"))]
+        for i, ti in enumerate(t)
+        if i % 40 == 0
+    ]
     print_table(["t [s]", "P", "Q", "R", "q1", "q2", "q3", "q4"], rows)
     print(f"relative drift over 100 s: |H| {drift_H:.2e}, rotational energy {drift_T:.2e}")
     return 0

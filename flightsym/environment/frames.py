@@ -193,13 +193,15 @@ def spherical_kinematics(r: Any, delta: Any, v: Any, phi: Any, psi: Any) -> Sphe
     check_finite("delta", delta)
     cd = B.cos(delta)
     if not B.is_symbolic(cd) and np.any(np.abs(cd) < _POLE_TOLERANCE):
-        raise SingularityError("spherical_kinematics: latitude delta is at a pole; the longitude rate is undefined")
+        raise SingularityError(
+            "spherical_kinematics: latitude delta is at a pole; the longitude rate is undefined"
+        )
     vc = v * B.cos(phi)
     return SphericalRates(v * B.sin(phi), vc * B.cos(psi) / r, vc * B.sin(psi) / (r * cd))
 
 
 def spherical_to_planet_fixed(r: Any, delta: Any, lam: Any) -> Any:
-    """Position vector in planet-fixed components: ``r (cos d cos l, cos d sin l, sin d)`` = ``r C_LH^T e1``."""
+    """Position vector in planet-fixed components ``r (cos d cos l, cos d sin l, sin d)`` (= ``r C_LH^T e1``)."""
     cd = B.cos(delta)
     return B.vector([r * cd * B.cos(lam), r * cd * B.sin(lam), r * B.sin(delta)])
 

@@ -149,7 +149,9 @@ def gravity_local_horizon(r: Any, delta: Any, mu: Any, radius: Any = None, j2: A
     check_finite("j2", j2)
     if radius is None:
         if B.is_symbolic(j2) or np.any(np.asarray(j2, dtype=float) != 0.0):
-            raise ModelDefinitionError("gravity_local_horizon: radius (the reference radius of j2) is required")
+            raise ModelDefinitionError(
+                "gravity_local_horizon: radius (the reference radius of j2) is required"
+            )
         radius = 1.0  # multiplies j2 == 0 only
     else:
         check_positive("radius", radius, "length")

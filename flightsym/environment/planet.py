@@ -84,7 +84,9 @@ class Planet:
                     f"Planet {self.name!r}: {attr} must be a real number [{unit}], got {value!r}"
                 ) from None
             if not math.isfinite(value):
-                raise NonFiniteInputError(f"Planet {self.name!r}: {attr} must be finite [{unit}], got {value}")
+                raise NonFiniteInputError(
+                    f"Planet {self.name!r}: {attr} must be finite [{unit}], got {value}"
+                )
             object.__setattr__(self, attr, value)
         for attr in ("radius", "mu"):
             if getattr(self, attr) <= 0:

@@ -123,7 +123,9 @@ def get_unit_system(units: UnitSystem | str) -> UnitSystem:
         return units
     if isinstance(units, str) and units.upper() in UNIT_SYSTEMS:
         return UNIT_SYSTEMS[units.upper()]
-    raise UnitSystemError(f"unknown unit system {units!r}; expected a UnitSystem or one of {sorted(UNIT_SYSTEMS)}")
+    raise UnitSystemError(
+        f"unknown unit system {units!r}; expected a UnitSystem or one of {sorted(UNIT_SYSTEMS)}"
+    )
 
 
 def convert(

@@ -1,7 +1,8 @@
 """Tests of flightsym.aero (reference chapter eqs. 2.119-2.123).
 
-Oracles: textbook closed forms for body-axes force at zero sideslip (X = qS(CL sin a - CD cos a),
-Z = -qS(CL cos a + CD sin a), e.g. Stevens & Lewis, *Aircraft Control and Simulation*, 3rd ed., eq. 2.3-17);
+Oracles: the standard resolution of lift and drag into body axes at zero sideslip
+(X = qS(CL sin a - CD cos a), Z = -qS(CL cos a + CD sin a)), derived by hand from the geometry, not from
+the library's matrices;
 an independently written sum for the derivative model; CasADi jacobians and central finite differences
 (rtol 1e-6) for the dimensional derivatives of (eq. 2.122); direct table calls for table terms.
 """

@@ -50,7 +50,8 @@ def test_bad_arguments_exit_2(capsys):
 
 
 def test_console_script_demo_runs():
-    proc = subprocess.run([sys.executable, "-m", "flightsym", "demo", "--json"], capture_output=True, text=True,
-                          timeout=300)
+    proc = subprocess.run(
+        [sys.executable, "-m", "flightsym", "demo", "--json"], capture_output=True, text=True, timeout=300
+    )
     assert proc.returncode == 0, proc.stderr
     json.loads(proc.stdout)

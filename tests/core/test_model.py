@@ -107,7 +107,7 @@ def test_not_affine_in_derivatives_rejected():
 def test_structurally_singular_E_rejected():
     b = ModelBuilder("singular")
     a = b.state("a")
-    c = b.state("c")
+    b.state("c")
     b.set_residual("a", a - 1.0)
     b.set_derivative("c", a)
     with pytest.raises(ModelDefinitionError, match="structurally singular"):
@@ -187,7 +187,9 @@ def test_extend_adds_outputs_without_touching_original():
     ext = b.build()
     assert ext.outputs.names == ("x_meas", "acc", "v_meas")
     assert base.outputs.names == ("x_meas", "acc")
-    np.testing.assert_allclose(ext.state_derivative([1.0, 2.0], [3.0]), base.state_derivative([1.0, 2.0], [3.0]))
+    np.testing.assert_allclose(
+        ext.state_derivative([1.0, 2.0], [3.0]), base.state_derivative([1.0, 2.0], [3.0])
+    )
     np.testing.assert_allclose(ext.output([1.0, 2.0], [3.0], w=[0.0, 0.5])[2], 2.5)
 
 

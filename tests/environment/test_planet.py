@@ -277,8 +277,14 @@ def trajectory():
     offsets = np.array([-2, -1, 0, 1, 2]) * h
     t_eval = np.sort((centres[:, None] + offsets[None, :]).ravel())
     sol = solve_ivp(
-        rhs, (0.0, 200.0), [R_E + 10000.0, 0.6, -1.2], method="DOP853", rtol=1e-13, atol=[1e-7, 1e-14, 1e-14],
-        t_eval=t_eval, dense_output=False,
+        rhs,
+        (0.0, 200.0),
+        [R_E + 10000.0, 0.6, -1.2],
+        method="DOP853",
+        rtol=1e-13,
+        atol=[1e-7, 1e-14, 1e-14],
+        t_eval=t_eval,
+        dense_output=False,
     )
     assert sol.success
     return h, sol.t.reshape(3, 5), sol.y.T.reshape(3, 5, 3)
@@ -297,20 +303,22 @@ def test_kinematics_against_differentiated_position(trajectory):
     for t, y in zip(ts, ys, strict=True):
         r_P = spherical_to_planet_fixed(y[:, 0], y[:, 1], y[:, 2])
         v_numeric = _central_difference(r_P, h)
-        tc, (r, d, lam) = t[2], y[2]
+        tc, (_r, d, lam) = t[2], y[2]
         v_model = C_LH(d, lam).T @ velocity_local_horizon(_v(tc), _phi(tc), _psi(tc))
         np.testing.assert_allclose(v_numeric, v_model, rtol=0, atol=1e-6)
 
 
 def test_inertial_velocity_against_differentiated_inertial_position(trajectory):
-    # Eq. (2.53): differentiate r_I(t) = C3(Omega t)^T r_P(t) and compare with v + Omega r cos(delta) i_lambda.
+    # Eq. (2.53): differentiate r_I(t) = C3(Omega t)^T r_P(t); compare with v + Omega r cos(delta) i_lambda.
     h, ts, ys = trajectory
     for t, y in zip(ts, ys, strict=True):
         r_P = spherical_to_planet_fixed(y[:, 0], y[:, 1], y[:, 2])
         r_I = planet_fixed_to_inertial(r_P, t, OMEGA)
         v_numeric = _central_difference(r_I, h)
         tc, (r, d, lam) = t[2], y[2]
-        v_I_LH = inertial_velocity_local_horizon(velocity_local_horizon(_v(tc), _phi(tc), _psi(tc)), r, d, OMEGA)
+        v_I_LH = inertial_velocity_local_horizon(
+            velocity_local_horizon(_v(tc), _phi(tc), _psi(tc)), r, d, OMEGA
+        )
         v_model = planet_fixed_to_inertial(C_LH(d, lam).T @ v_I_LH, tc, OMEGA)
         np.testing.assert_allclose(v_numeric, v_model, rtol=0, atol=1e-6)
         # and the transport-theorem conversion gives the same vector
@@ -367,10 +375,14 @@ def test_position_round_trips(r, d, lam, t, theta0):
     np.testing.assert_allclose([back.r, back.delta, back.lam], [r, d, lam], rtol=1e-12, atol=1e-12)
     r_I = planet_fixed_to_inertial(r_P, t, OMEGA, theta0)
     np.testing.assert_allclose(np.linalg.norm(r_I), r, rtol=1e-13)
-    np.testing.assert_allclose(inertial_to_planet_fixed(r_I, t, OMEGA, theta0), r_P, rtol=1e-12, atol=1e-12 * r)
+    np.testing.assert_allclose(
+        inertial_to_planet_fixed(r_I, t, OMEGA, theta0), r_P, rtol=1e-12, atol=1e-12 * r
+    )
     v_P = np.array([100.0, -50.0, 20.0])
     v_I = velocity_planet_fixed_to_inertial(r_P, v_P, t, OMEGA, theta0)
-    np.testing.assert_allclose(velocity_inertial_to_planet_fixed(r_I, v_I, t, OMEGA, theta0), v_P, atol=1e-9 * (1 + r * OMEGA))
+    np.testing.assert_allclose(
+        velocity_inertial_to_planet_fixed(r_I, v_I, t, OMEGA, theta0), v_P, atol=1e-9 * (1 + r * OMEGA)
+    )
 
 
 def test_frames_bad_input():
@@ -436,7 +448,9 @@ def test_j2_is_casadi_gradient_of_potential():
     for p in ([7e6, -1e6, 2e6], [1e6, 2e6, -6.5e6]):
         g_ad, g_sym = f(p)
         np.testing.assert_allclose(np.array(g_sym).ravel(), np.array(g_ad).ravel(), rtol=1e-13)
-        np.testing.assert_allclose(np.array(g_sym).ravel(), gravity_j2(np.array(p), EARTH.mu, R_E, EARTH.j2), rtol=1e-14)
+        np.testing.assert_allclose(
+            np.array(g_sym).ravel(), gravity_j2(np.array(p), EARTH.mu, R_E, EARTH.j2), rtol=1e-14
+        )
 
 
 def test_j2_equator_and_pole_closed_forms():
@@ -446,7 +460,8 @@ def test_j2_equator_and_pole_closed_forms():
     g_pole = gravity_j2(np.array([0.0, 0.0, R_E]), mu, R_E, J2)
     np.testing.assert_allclose(g_pole, [0.0, 0.0, -mu / R_E**2 * (1 - 3 * J2)], rtol=1e-15)
     np.testing.assert_allclose(
-        gravity_j2(np.array([3e6, 4e6, 5e6]), mu, R_E, 0.0), gravity_inverse_square(np.array([3e6, 4e6, 5e6]), mu)
+        gravity_j2(np.array([3e6, 4e6, 5e6]), mu, R_E, 0.0),
+        gravity_inverse_square(np.array([3e6, 4e6, 5e6]), mu),
     )
 
 
@@ -455,7 +470,9 @@ def test_j2_equator_and_pole_closed_forms():
 def test_local_horizon_gravity_is_vector_gravity_rotated(r, d, lam):
     p = spherical_to_planet_fixed(r, d, lam)
     g_LH = gravity_local_horizon(r, d, EARTH.mu, R_E, EARTH.j2)
-    np.testing.assert_allclose(C_LH(d, lam) @ gravity_j2(p, EARTH.mu, R_E, EARTH.j2), g_LH, rtol=1e-12, atol=1e-13)
+    np.testing.assert_allclose(
+        C_LH(d, lam) @ gravity_j2(p, EARTH.mu, R_E, EARTH.j2), g_LH, rtol=1e-12, atol=1e-13
+    )
     np.testing.assert_allclose(EARTH.gravity_local_horizon(r, d), g_LH, rtol=1e-15)
     np.testing.assert_allclose(EARTH.gravity(p), gravity_j2(p, EARTH.mu, R_E, EARTH.j2), rtol=1e-15)
     np.testing.assert_allclose(gravity_local_horizon(r, d, EARTH.mu), [-EARTH.mu / r**2, 0, 0], rtol=1e-15)
