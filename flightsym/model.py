@@ -33,8 +33,15 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from flightsym.errors import MissingSignalError, ModelDefinitionError, ShapeError, UnknownSignalError
+from flightsym.errors import (
+    MissingSignalError,
+    ModelDefinitionError,
+    ShapeError,
+    UnitSystemError,
+    UnknownSignalError,
+)
 from flightsym.signals import GROUP_KINDS, Signal, SignalGroup
+from flightsym.units import get_unit_system
 
 __all__ = ["Model", "ModelBuilder", "ModelSymbols", "ModelFunctions", "ARGUMENT_GROUPS"]
 
@@ -486,6 +493,25 @@ class ModelBuilder:
         q = self.states(names, "1", description, lower=-1.0, upper=1.0)
         self._quaternions.append(tuple(names))  # type: ignore[arg-type]
         return q
+
+    def require_units(self, *components: Any) -> None:
+        """Check that constant-carrying components (planet, atmosphere...) use this model's unit system.
+
+        Each component must have a ``units`` attribute (a :class:`~flightsym.units.UnitSystem` or its
+        name); a mismatch raises :class:`~flightsym.errors.UnitSystemError` naming the component.
+        """
+        if self.unit_system is None:
+            raise UnitSystemError(f"{self.name}: declare the model's unit_system before adding {components}")
+        for comp in components:
+            units = getattr(comp, "units", None)
+            if units is None:
+                raise UnitSystemError(f"{self.name}: component {comp!r} does not state its unit system")
+            name = get_unit_system(units).name
+            if name != self.unit_system:
+                label = getattr(comp, "name", type(comp).__name__)
+                raise UnitSystemError(
+                    f"{self.name}: component {label!r} is in {name} units but the model is in {self.unit_system}"
+                )
 
     def symbol(self, name: str) -> ca.SX:
         """The symbol of an already declared state, input, disturbance, noise input or parameter."""

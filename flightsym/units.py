@@ -1,21 +1,201 @@
-"""Unit strings for the two unit systems models are written in.
+"""Unit systems: constants, conversion, and the unit labels models use for their signals.
 
-The core equations are unit-consistent and carry no constants, so a model only needs to *label* its
-signals; these tables keep the labels consistent.  Conversion constants are exact by definition
-(NIST SP 811, appendix B): 1 ft = 0.3048 m, 1 lbm = 0.45359237 kg, g0 = 9.80665 m/s^2.
+Components that carry physical constants (planet, gravity, atmosphere) state their unit system here.
+
+The core equations of flightsym are unit-consistent and hold no hidden constants; the components that do
+carry constants state the unit system they are expressed in (the architecture guide, section 2). Two are
+provided:
+
+* ``SI``: metre, kilogram, newton, second, radian, kelvin;
+* ``US``: U.S. customary (British gravitational) units: foot, slug, pound-force, second, radian, degree
+  Rankine.
+
+Conversion constants (exact by definition unless stated):
+
+* 1 ft = 0.3048 m (international yard and pound agreement, 1959; NIST SP 811, 2008, appendix B.8);
+* 1 lbf = 0.45359237 kg x 9.80665 m/s^2 = 4.4482216152605 N (NIST SP 811, appendix B.8);
+* 1 slug = 1 lbf s^2/ft = 4.4482216152605 / 0.3048 kg = 14.593902937... kg (derived, so that F = m a holds
+  in U.S. units without a factor; NIST SP 811 lists 14.59390 kg);
+* 1 degR = 5/9 K (both are absolute scales, so temperatures convert by a factor, without an offset).
+
+Angles are radians and time is seconds in both systems.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from typing import Any
+
+from flightsym import _backend as B
 from flightsym.errors import UnitSystemError
 
-__all__ = ["UNIT_LABELS", "unit_labels", "FT", "SLUG", "LBF", "G0_SI"]
+__all__ = [
+    "FT_TO_M",
+    "LBF_TO_N",
+    "SLUG_TO_KG",
+    "RANKINE_TO_K",
+    "UnitSystem",
+    "SI",
+    "US",
+    "UNIT_SYSTEMS",
+    "get_unit_system",
+    "convert",
+    "require_same_unit_system",
+    "UNIT_LABELS",
+    "unit_labels",
+]
 
-FT = 0.3048  #: metres per foot (exact)
-G0_SI = 9.80665  #: standard gravity [m/s^2] (exact)
-LBF = 0.45359237 * G0_SI  #: newtons per pound-force (exact)
-SLUG = LBF / FT  #: kilograms per slug
+FT_TO_M: float = 0.3048
+"""Metres per international foot (exact)."""
 
+LBF_TO_N: float = 0.45359237 * 9.80665
+"""Newtons per pound-force (exact: avoirdupois pound times standard gravity) = 4.4482216152605."""
+
+SLUG_TO_KG: float = LBF_TO_N / FT_TO_M
+"""Kilograms per slug (1 lbf s^2/ft) = 14.593902937206..."""
+
+RANKINE_TO_K: float = 5.0 / 9.0
+"""Kelvins per degree Rankine (exact)."""
+
+
+@dataclass(frozen=True)
+class UnitSystem:
+    """A coherent system of units, described by the SI value of its base units.
+
+    Parameters
+    ----------
+    name : str
+        Short name (``"SI"``, ``"US"``).
+    length, mass, force, time, angle, temperature : str
+        Symbols of the base units, for human-readable output.
+    length_in_m, mass_in_kg, temperature_in_k : float
+        SI value of one unit of length [m], mass [kg] and temperature [K]. Time is in seconds and angles
+        in radians in every system; force is derived (mass x length / time^2).
+    """
+
+    name: str
+    length: str
+    mass: str
+    force: str
+    time: str
+    angle: str
+    temperature: str
+    length_in_m: float
+    mass_in_kg: float
+    temperature_in_k: float
+
+    def factor_to_si(
+        self, *, mass: float = 0, length: float = 0, time: float = 0, temperature: float = 0
+    ) -> float:
+        """SI value of one unit of the quantity with the given dimension exponents.
+
+        Examples: density is ``mass=1, length=-3``; pressure ``mass=1, length=-1, time=-2``; dynamic
+        viscosity ``mass=1, length=-1, time=-1``. Time is in seconds in every system, so ``time`` only
+        documents the dimension.
+        """
+        del time  # seconds in every supported system
+        return self.length_in_m**length * self.mass_in_kg**mass * self.temperature_in_k**temperature
+
+    @property
+    def force_in_n(self) -> float:
+        """SI value of one unit of force [N] (derived)."""
+        return self.factor_to_si(mass=1, length=1, time=-2)
+
+    def __str__(self) -> str:
+        return f"{self.name} ({self.length}, {self.mass}, {self.force}, {self.time}, {self.temperature})"
+
+
+SI = UnitSystem("SI", "m", "kg", "N", "s", "rad", "K", 1.0, 1.0, 1.0)
+"""International System of units."""
+
+US = UnitSystem("US", "ft", "slug", "lbf", "s", "rad", "degR", FT_TO_M, SLUG_TO_KG, RANKINE_TO_K)
+"""U.S. customary (British gravitational) units."""
+
+UNIT_SYSTEMS: dict[str, UnitSystem] = {"SI": SI, "US": US}
+"""The known unit systems by name."""
+
+
+def get_unit_system(units: UnitSystem | str) -> UnitSystem:
+    """Return the :class:`UnitSystem` named ``units`` (case-insensitive) or ``units`` itself.
+
+    Raises
+    ------
+    UnitSystemError
+        If ``units`` is neither a :class:`UnitSystem` nor the name of a known one.
+    """
+    if isinstance(units, UnitSystem):
+        return units
+    if isinstance(units, str) and units.upper() in UNIT_SYSTEMS:
+        return UNIT_SYSTEMS[units.upper()]
+    raise UnitSystemError(
+        f"unknown unit system {units!r}; expected a UnitSystem or one of {sorted(UNIT_SYSTEMS)}"
+    )
+
+
+def convert(
+    value: Any,
+    from_units: UnitSystem | str,
+    to_units: UnitSystem | str,
+    *,
+    mass: float = 0,
+    length: float = 0,
+    time: float = 0,
+    temperature: float = 0,
+) -> Any:
+    """Convert ``value`` of the given dimension from one unit system to another.
+
+    Works on numbers, numpy arrays and CasADi expressions (a multiplication by a constant).
+
+    Examples
+    --------
+    >>> float(convert(1.0, "US", "SI", length=1))  # one foot in metres
+    0.3048
+    """
+    src, dst = get_unit_system(from_units), get_unit_system(to_units)
+    dims = {"mass": mass, "length": length, "time": time, "temperature": temperature}
+    factor = src.factor_to_si(**dims) / dst.factor_to_si(**dims)
+    return B.as_array(value) * factor
+
+
+def require_same_unit_system(*components: Any) -> UnitSystem:
+    """Check that all ``components`` state the same unit system and return it.
+
+    Parameters
+    ----------
+    *components
+        Objects with a ``units`` attribute (a :class:`UnitSystem`, e.g. a planet or an atmosphere), or
+        unit systems themselves.
+
+    Raises
+    ------
+    UnitSystemError
+        If no component is given, a component does not state its unit system, or two differ.
+    """
+    if not components:
+        raise UnitSystemError("require_same_unit_system needs at least one component")
+    found: list[tuple[Any, UnitSystem]] = []
+    for comp in components:
+        units = comp if isinstance(comp, UnitSystem) else getattr(comp, "units", None)
+        if not isinstance(units, UnitSystem):
+            raise UnitSystemError(f"component {comp!r} does not state its unit system (no 'units' attribute)")
+        found.append((comp, units))
+    first_comp, first_units = found[0]
+    for comp, units in found[1:]:
+        if units != first_units:
+            raise UnitSystemError(
+                f"mixed unit systems: {_label(first_comp)} is in {first_units.name} but {_label(comp)} is in "
+                f"{units.name}; convert one of them (e.g. with .to_units({first_units.name!r}))"
+            )
+    return first_units
+
+
+def _label(comp: Any) -> str:
+    name = getattr(comp, "name", None)
+    kind = type(comp).__name__
+    return f"{kind} {name!r}" if isinstance(name, str) else kind
+
+
+#: Unit strings by physical quantity, for labelling the signals of models written in each system.
 UNIT_LABELS: dict[str, dict[str, str]] = {
     "SI": {
         "length": "m",
@@ -54,9 +234,6 @@ UNIT_LABELS: dict[str, dict[str, str]] = {
 }
 
 
-def unit_labels(system: str) -> dict[str, str]:
+def unit_labels(system: UnitSystem | str) -> dict[str, str]:
     """Unit strings of ``system`` (``"SI"`` or ``"US"``) by physical quantity."""
-    try:
-        return UNIT_LABELS[system]
-    except KeyError:
-        raise UnitSystemError(f"unknown unit system {system!r}; known: {sorted(UNIT_LABELS)}") from None
+    return UNIT_LABELS[get_unit_system(system).name]

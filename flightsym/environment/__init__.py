@@ -55,7 +55,7 @@ from flightsym.environment.gravity import (
     gravity_potential_j2,
 )
 from flightsym.environment.planet import EARTH, EARTH_US, Planet
-from flightsym.environment.units import (
+from flightsym.units import (
     FT_TO_M,
     LBF_TO_N,
     RANKINE_TO_K,

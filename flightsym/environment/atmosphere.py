@@ -39,7 +39,7 @@ Units
 :data:`US76` works in SI (altitude [m]; K, Pa, kg/m^3, m/s, kg/(m s), m^2/s, m) and :data:`US76_US` in U.S.
 customary units (altitude [ft]; degR, lbf/ft^2, slug/ft^3, ft/s, slug/(ft s), ft^2/s, ft). The U.S. version
 converts the altitude to metres, evaluates the same SI formulas and converts the results
-(:mod:`flightsym.environment.units`).
+(:mod:`flightsym.units`).
 """
 
 from __future__ import annotations
@@ -53,7 +53,7 @@ import numpy as np
 
 from flightsym import _backend as B
 from flightsym.environment._checks import check_finite, check_positive
-from flightsym.environment.units import SI, UnitSystem, get_unit_system
+from flightsym.units import SI, UnitSystem, get_unit_system
 from flightsym.errors import ExtrapolationWarning, OutOfRangeError
 
 __all__ = [
@@ -314,7 +314,7 @@ class StandardAtmosphere1976:
                 )
                 if not self.extrapolate:
                     raise OutOfRangeError(msg + "; pass extrapolate=True to continue the end layers")
-                warnings.warn(msg + "; extrapolating the end layers", ExtrapolationWarning, stacklevel=4)
+                warnings.warn(msg + "; extrapolating the end layers", ExtrapolationWarning, stacklevel=3)
             h = arr
         return h * self.units.length_in_m
 

@@ -201,7 +201,7 @@ def spherical_kinematics(r: Any, delta: Any, v: Any, phi: Any, psi: Any) -> Sphe
 
 
 def spherical_to_planet_fixed(r: Any, delta: Any, lam: Any) -> Any:
-    """Position vector in planet-fixed components ``r (cos d cos l, cos d sin l, sin d)`` (= ``r C_LH^T e1``)."""
+    """Planet-fixed position ``r (cos d cos l, cos d sin l, sin d)`` (= ``r C_LH^T e1``) [length]."""
     cd = B.cos(delta)
     return B.vector([r * cd * B.cos(lam), r * cd * B.sin(lam), r * B.sin(delta)])
 

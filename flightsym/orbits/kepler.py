@@ -97,7 +97,7 @@ def _sinh_minus_x(x: np.ndarray) -> np.ndarray:
 # bracketed Halley iteration
 # --------------------------------------------------------------------------------------------------------
 def _bracketed_halley(
-    fun: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray]],
+    fun: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]],
     x0: np.ndarray,
     lo: np.ndarray,
     hi: np.ndarray,
@@ -107,9 +107,10 @@ def _bracketed_halley(
 ) -> np.ndarray:
     """Root of an increasing function ``fun`` with ``f(lo) <= 0 <= f(hi)``, elementwise.
 
-    ``fun(x)`` returns ``(f, f', f'')``.  Each step shrinks the bracket with the sign of ``f``; a Halley step
-    that falls outside the bracket (or is not finite) is replaced by the midpoint.  Stops when the step or the
-    bracket is below a few ulps of ``x``.
+    ``fun(x)`` returns ``(f, f', f'', f_scale)`` where ``f_scale`` bounds the magnitude of the terms summed
+    in ``f`` (so ``eps f_scale`` is its rounding noise).  Each step shrinks the bracket with the sign of ``f``;
+    a Halley step that falls outside the bracket (or is not finite) is replaced by the midpoint.  Stops when
+    the step or the bracket is below a few ulps of ``x`` or ``|f|`` is at its rounding-noise level.
     """
     lo = np.array(lo, dtype=float)
     hi = np.array(hi, dtype=float)
@@ -117,14 +118,15 @@ def _bracketed_halley(
     done = np.zeros(x.shape, dtype=bool)
     for _ in range(max_iter):
         with np.errstate(all="ignore"):
-            f, d1, d2 = fun(x)
+            f, d1, d2, f_scale = fun(x)
             lo = np.where(f < 0, x, lo)
             hi = np.where(f > 0, x, hi)
             halley = x - f / (d1 - 0.5 * f * d2 / d1)
         ok = np.isfinite(halley) & (halley >= lo) & (halley <= hi)
         x_new = np.where(ok, halley, 0.5 * (lo + hi))
         tol = 4.0 * _EPS * np.maximum(np.abs(x_new), np.finfo(float).tiny)
-        finished = (f == 0) | (np.abs(x_new - x) <= tol) | (hi - lo <= tol)
+        noise = np.abs(f) <= 4.0 * _EPS * f_scale
+        finished = (f == 0) | noise | (np.abs(x_new - x) <= tol) | (hi - lo <= tol)
         # converged points stay frozen; a root hit exactly (f == 0) is kept as is
         x = np.where(done | (f == 0), x, x_new)
         done = done | finished
@@ -187,7 +189,7 @@ def solve_kepler(M: Any, e: Any) -> np.ndarray:
 
     def fun(E):
         f = (1.0 - e) * E + e * _x_minus_sin(E) - Ma
-        return f, 1.0 - e * np.cos(E), e * np.sin(E)
+        return f, 1.0 - e * np.cos(E), e * np.sin(E), Ma
 
     lo = Ma
     hi = np.minimum(Ma + e, math.pi)
@@ -304,7 +306,7 @@ def solve_kepler_hyperbolic(N: Any, e: Any) -> np.ndarray:
         with np.errstate(over="ignore"):
             sh, ch = np.sinh(F), np.cosh(F)
         f = em1 * sh + _sinh_minus_x(F) - Na
-        return f, e * ch - 1.0, e * sh
+        return f, e * ch - 1.0, e * sh, Na
 
     lo = np.arcsinh((Na + np.arcsinh(Na / e)) / e)
     hi = np.arcsinh(Na / em1)

@@ -141,10 +141,11 @@ def propagate(r0: Any, v0: Any, dt: Any, mu: Any, *, max_iter: int = 100) -> tup
 
     def kepler(chi):
         U0, U1, U2, U3 = _universal(chi, alpha)
-        f = r0n * U1 + sigma0 * U2 + U3 - target
+        terms = (r0n * U1, sigma0 * U2, U3)
+        f = terms[0] + terms[1] + terms[2] - target
         r = r0n * U0 + sigma0 * U1 + U2
         dr = one_minus_ar0 * U1 + sigma0 * U0
-        return f, r, dr
+        return f, r, dr, np.abs(terms[0]) + np.abs(terms[1]) + np.abs(terms[2]) + np.abs(target)
 
     # bracket the root by doubling from |chi| ~ sqrt(mu)|dt|/r0 (exact for dt -> 0)
     sgn = np.where(dt < 0, -1.0, 1.0)

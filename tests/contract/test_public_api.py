@@ -24,3 +24,14 @@ def test_all_exports_exist_and_are_documented():
             if (inspect.isfunction(obj) or inspect.isclass(obj)) and not inspect.getdoc(obj):
                 missing_doc.append(f"{mod.__name__}.{name}")
     assert not missing_doc, f"undocumented public objects: {missing_doc}"
+
+
+def test_building_block_modules_reachable_from_the_package():
+    import numpy as np
+
+    C = flightsym.rotations.dcm_from_euler("321", [0.1, 0.2, 0.3])
+    np.testing.assert_allclose(
+        C, flightsym.rotations.C1(0.3) @ flightsym.rotations.C2(0.2) @ flightsym.rotations.C3(0.1), atol=1e-15
+    )
+    for name in ("kinematics", "rigidbody", "aero", "tables", "windaxes", "propulsion", "errors"):
+        assert hasattr(flightsym, name)

@@ -205,3 +205,15 @@ def test_extend_implicit_model():
     m2 = e.build()
     assert m2.implicit
     np.testing.assert_allclose(m2.state_derivative([1.0, 2.0]), m.state_derivative([1.0, 2.0]))
+
+
+def test_require_units_rejects_mixed_unit_systems():
+    from flightsym.environment import EARTH, EARTH_US
+    from flightsym.errors import UnitSystemError
+
+    b = ModelBuilder("mixed", unit_system="SI")
+    b.require_units(EARTH)
+    with pytest.raises(UnitSystemError, match="US units but the model is in SI"):
+        b.require_units(EARTH_US)
+    with pytest.raises(UnitSystemError, match="declare the model's unit_system"):
+        ModelBuilder("none").require_units(EARTH)

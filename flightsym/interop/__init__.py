@@ -1,0 +1,1 @@
+"""Adapters that hand flightsym objects to other libraries (python-control)."""
