@@ -6,9 +6,9 @@ The curated public API is re-exported here; building blocks live in their own mo
 
 from flightsym import aero, errors, kinematics, propulsion, rigidbody, rotations, tables, windaxes
 from flightsym._version import __version__
-from flightsym.operating_point import OperatingPoint
 from flightsym.library import list_models, load_model
 from flightsym.model import Model, ModelBuilder
+from flightsym.operating_point import OperatingPoint
 from flightsym.signals import Signal, SignalGroup
 from flightsym.simulate import Trajectory, simulate
 

@@ -53,8 +53,8 @@ import numpy as np
 
 from flightsym import _backend as B
 from flightsym.environment._checks import check_finite, check_positive
-from flightsym.units import SI, UnitSystem, get_unit_system
 from flightsym.errors import ExtrapolationWarning, OutOfRangeError
+from flightsym.units import SI, UnitSystem, get_unit_system
 
 __all__ = [
     "G0",

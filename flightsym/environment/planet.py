@@ -24,8 +24,8 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from flightsym.environment.gravity import gravity_j2, gravity_local_horizon
-from flightsym.units import SI, US, UnitSystem, get_unit_system
 from flightsym.errors import ModelDefinitionError, NonFiniteInputError
+from flightsym.units import SI, US, UnitSystem, get_unit_system
 
 __all__ = ["Planet", "EARTH", "EARTH_US"]
 

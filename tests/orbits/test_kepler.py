@@ -120,10 +120,11 @@ def test_true_eccentric_mean_conversions_quadrants_and_revolutions():
     # E/2 and nu/2 in the same quadrant (note after eq. 2.99); revolution count kept
     same = np.floor(E / math.pi + 1e-12) == np.floor(nu / math.pi + 1e-12)
     assert np.all(same | (np.abs(np.sin(nu / 2) * np.cos(nu / 2)) < 1e-9))
-    # round trip; e = 0.999999 loses ~sqrt(eps / (1 - e)) in the half-angle tangent near apoapsis
+    # round trip; near periapsis d nu / dE = sqrt((1 + e)/(1 - e)) ~ 1414 at e = 0.999999 amplifies the rounding
+    # of E (~eps |E|, |E| up to 5 pi) to ~1e-12
     nu_b = np.broadcast_to(nu, E.shape)
     np.testing.assert_allclose(o.true_anomaly_from_eccentric(E[:4], e[:4]), nu_b[:4], rtol=0, atol=1e-12)
-    np.testing.assert_allclose(o.true_anomaly_from_eccentric(E[4:], e[4:]), nu_b[4:], rtol=0, atol=1e-8)
+    np.testing.assert_allclose(o.true_anomaly_from_eccentric(E[4:], e[4:]), nu_b[4:], rtol=0, atol=5e-12)
     M = o.mean_anomaly_from_true(nu, e)
     assert np.all(np.diff(M, axis=1) > 0)
     np.testing.assert_allclose(o.true_anomaly_from_mean(M[:3], e[:3]), np.broadcast_to(nu, M[:3].shape), atol=1e-12)
