@@ -163,6 +163,7 @@ class Model:
     functions: ModelFunctions = field(repr=False, compare=False)
     unit_system: str | None = None
     quaternions: tuple[tuple[str, str, str, str], ...] = ()
+    parameter_checks: tuple[Callable[[Mapping[str, float]], None], ...] = field(default=(), compare=False)
     equation_names: tuple[str, ...] = ()
     metadata: Mapping[str, Any] = field(default_factory=dict, compare=False)
 
@@ -207,14 +208,29 @@ class Model:
             if not math.isfinite(v):
                 raise ModelDefinitionError(f"parameter {name!r}: value {value} is not finite")
             sigs[i] = replace(sigs[i], default=v)
-        return replace(self, parameters=SignalGroup("parameters", tuple(sigs)))
+        new = replace(self, parameters=SignalGroup("parameters", tuple(sigs)))
+        new.check_parameters(new.parameters.defaults)
+        return new
+
+    def check_parameters(self, values: np.ndarray) -> None:
+        """Run the model's physical-validity checks (e.g. inertia) on parameter values in declared order."""
+        if not self.parameter_checks:
+            return
+        arr = np.atleast_2d(values)
+        for row in arr:
+            named = dict(zip(self.parameters.names, row.tolist(), strict=True))
+            for check in self.parameter_checks:
+                check(named)
 
     # -- value conversion ---------------------------------------------------------------------------
     def parameter_vector(
         self, p: Mapping[str, float] | Sequence[float] | np.ndarray | None = None
     ) -> np.ndarray:
         """Parameter values in declared order: defaults overridden by ``p`` (a partial mapping or a full array)."""
-        return self.parameters.vector(p, base=self.parameters.defaults, partial=True, allow_batch=True)
+        pv = self.parameters.vector(p, base=self.parameters.defaults, partial=True, allow_batch=True)
+        if p is not None:
+            self.check_parameters(pv)
+        return pv
 
     def vector(self, kind: str, values: Any, *, allow_batch: bool = True) -> np.ndarray:
         """Validated values of signal group ``kind`` in declared order.
@@ -355,6 +371,7 @@ class ModelBuilder:
         self._equations: dict[str, tuple[str, ca.SX]] = {}  # state name -> ("explicit"|"implicit", expr)
         self._exprs: dict[str, dict[str, ca.SX]] = {"outputs": {}, "auxiliaries": {}}
         self._quaternions: list[tuple[str, str, str, str]] = []
+        self._parameter_checks: list[Callable[[Mapping[str, float]], None]] = []
         self.metadata: dict[str, Any] = {}
         self.t = ca.SX.sym("t")
 
@@ -385,6 +402,7 @@ class ModelBuilder:
             b._signals[kind] = list(group.signals)
             b._exprs[kind] = {s.name: expr[i] for i, s in enumerate(group.signals)}
         b._quaternions = list(model.quaternions)
+        b._parameter_checks = list(model.parameter_checks)
         b.metadata = dict(model.metadata)
         return b
 
@@ -493,6 +511,17 @@ class ModelBuilder:
         q = self.states(names, "1", description, lower=-1.0, upper=1.0)
         self._quaternions.append(tuple(names))  # type: ignore[arg-type]
         return q
+
+    def add_parameter_check(self, check: Callable[[Mapping[str, float]], None]) -> None:
+        """Register a validity check run on every parameter set the model is evaluated with.
+
+        ``check`` receives ``{name: value}`` of all parameters and raises a flightsym error naming what is
+        non-physical.  It runs when parameters are overridden (per call or by ``with_parameters``) and on
+        the defaults at build time.  Use a module-level function so that models stay picklable.
+        """
+        if not callable(check):
+            raise ModelDefinitionError(f"{self.name}: a parameter check must be callable, got {check!r}")
+        self._parameter_checks.append(check)
 
     def require_units(self, *components: Any) -> None:
         """Check that constant-carrying components (planet, atmosphere...) use this model's unit system.
@@ -642,7 +671,7 @@ class ModelBuilder:
             E=ca.Function(f"{self.name}_E", syms.args("E"), [E], list(ARGUMENT_GROUPS["E"]), ["E"]),
         )
         groups = {k: SignalGroup(k, tuple(v)) for k, v in self._signals.items()}
-        return Model(
+        model = Model(
             name=self.name,
             description=self.description,
             implicit=implicit and not _is_identity(E),
@@ -650,10 +679,13 @@ class ModelBuilder:
             functions=fns,
             unit_system=self.unit_system,
             quaternions=tuple(self._quaternions),
+            parameter_checks=tuple(self._parameter_checks),
             equation_names=tuple(state_names),
             metadata=dict(self.metadata),
             **groups,
         )
+        model.check_parameters(model.parameters.defaults)
+        return model
 
     def _check_free(self, expr: ca.SX, allowed: ca.SX, what: str) -> None:
         # CasADi itself knows which symbols are free; ask it rather than comparing names.

@@ -23,11 +23,26 @@ from flightsym.errors import ModelDefinitionError
 from flightsym.model import Model, ModelBuilder
 from flightsym.units import unit_labels
 
-__all__ = ["rigid_body_model", "EULER_ANGLE_NAMES", "attitude_states"]
+__all__ = [
+    "rigid_body_model",
+    "EULER_ANGLE_NAMES",
+    "attitude_states",
+    "attitude_rates",
+    "check_inertia_parameters",
+]
 
 #: State names of the three Euler angles, first rotation first (eq. 2.29 for "321").
 EULER_ANGLE_NAMES = ("psi", "theta", "phi")
 _QUAT_NAMES = ("q1", "q2", "q3", "q4")
+
+
+def check_inertia_parameters(values) -> None:
+    """Parameter check: the inertia tensor (eq. 2.15) is physical and the mass parameters are positive."""
+    J = rigidbody.inertia_tensor(*(values[n] for n in ("Jxx", "Jyy", "Jzz", "Jxy", "Jxz", "Jyz")))
+    rigidbody.validate_inertia(J, "inertia tensor (parameters Jxx..Jyz)")
+    for name in ("m", "m0"):
+        if name in values:
+            rigidbody.validate_mass(values[name], f"parameter {name!r}")
 
 
 def attitude_states(b: ModelBuilder, attitude: str) -> tuple[ca.SX, ca.SX]:
@@ -107,6 +122,7 @@ def rigid_body_model(
     Jxz = b.parameter("Jxz", 0.0, lab["inertia"], "inertia tensor entry (1,3) = -∫xz dm")
     Jyz = b.parameter("Jyz", 0.0, lab["inertia"], "inertia tensor entry (2,3) = -∫yz dm")
     J0 = rigidbody.inertia_tensor(Jxx, Jyy, Jzz, Jxy, Jxz, Jyz)
+    b.add_parameter_check(check_inertia_parameters)
     if variable_mass:
         m = b.state("m", lab["mass"], "vehicle mass", lower=0.0)
         m0 = b.parameter("m0", 1.0, lab["mass"], "reference mass at which the inertia is J0", lower=0.0)

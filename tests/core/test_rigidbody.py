@@ -131,3 +131,25 @@ def test_variable_mass():
     m = 10.0 - mdot * t
     np.testing.assert_allclose(traj["m"], m, rtol=1e-12)
     np.testing.assert_allclose(traj["vx"], ve * np.log(10.0 / m), rtol=1e-9)
+
+
+def test_non_physical_parameters_rejected_by_name():
+    model = rigid_body_model()
+    with pytest.raises(InertiaError, match="not positive definite"):
+        model.with_parameters(Jxx=-1.0)
+    with pytest.raises(InertiaError, match="triangle inequality"):
+        model.state_derivative(x0_for(model), p={"Jxx": 1.0, "Jyy": 1.0, "Jzz": 5.0})
+    with pytest.raises(InertiaError, match="parameter 'm'"):
+        model.state_derivative(x0_for(model), p={"m": 0.0})
+    # a physical override passes
+    model.state_derivative(x0_for(model), p={"Jxx": 2.0, "Jyy": 2.0, "Jzz": 3.0})
+
+
+def test_unknown_builder_keyword_is_an_error():
+    from flightsym import load_model
+    from flightsym.errors import SpecificationError
+
+    with pytest.raises(SpecificationError, match="bogus"):
+        load_model("rigid_body", bogus=1)
+    with pytest.raises(Exception, match="unknown Euler sequence|sequence"):
+        rigid_body_model(attitude="322")
