@@ -72,7 +72,10 @@ _TWO_PI = 2.0 * math.pi
 
 
 def _wrap_2pi(x):
-    return np.mod(np.asarray(x, dtype=float), _TWO_PI)
+    # np.mod(-1e-17, 2 pi) rounds to 2 pi itself; fold that onto 0 so the range is [0, 2 pi)
+    w = np.mod(np.asarray(x, dtype=float), _TWO_PI)
+    w = np.where(w >= _TWO_PI, 0.0, w)
+    return float(w) if w.ndim == 0 else w
 
 
 @dataclass(frozen=True, eq=False)

@@ -28,7 +28,7 @@ import numpy as np
 
 from flightsym import _backend as B
 from flightsym import rigidbody
-from flightsym.errors import SpecificationError
+from flightsym.errors import ShapeError, SpecificationError
 from flightsym.sensors._checks import numeric, positive, vector3
 
 __all__ = [
@@ -184,16 +184,20 @@ def rate_integrating_gyro_step_response(t: Any, psi_step: Any, H_r: Any, J: Any,
     return rate_integrating_gyro_steady_state(psi_step, H_r, c) * (1.0 - B.exp(-t / T))
 
 
+def _name(prefix: str, name: str) -> str:
+    return f"{prefix}_{name}" if prefix else name
+
+
 def _declare_gimbal(builder: Any, prefix: str, H_r: float, J: float, c: float, K_theta: float, noise: bool):
-    theta = builder.state(f"{prefix}_theta", "rad", "gimbal angle relative to the vehicle")
-    theta_dot = builder.state(f"{prefix}_theta_dot", "rad/s", "gimbal angular rate")
-    pH = builder.parameter(f"{prefix}_H", H_r, "kg*m^2/s", "rotor angular momentum H_r")
-    pJ = builder.parameter(f"{prefix}_J", J, "kg*m^2", "gimbal + rotor inertia about the gimbal axis", lower=0.0)
-    pc = builder.parameter(f"{prefix}_c", c, "N*m*s/rad", "gimbal viscous damping constant", lower=0.0)
-    pK = builder.parameter(f"{prefix}_K", K_theta, "V/rad", "pick-off (transducer) gain K_theta")
+    theta = builder.state(_name(prefix, "theta"), "rad", "gimbal angle relative to the vehicle")
+    theta_dot = builder.state(_name(prefix, "theta_dot"), "rad/s", "gimbal angular rate")
+    pH = builder.parameter(_name(prefix, "H"), H_r, "kg*m^2/s", "rotor angular momentum H_r")
+    pJ = builder.parameter(_name(prefix, "J"), J, "kg*m^2", "gimbal + rotor inertia about the gimbal axis", lower=0.0)
+    pc = builder.parameter(_name(prefix, "c"), c, "N*m*s/rad", "gimbal viscous damping constant", lower=0.0)
+    pK = builder.parameter(_name(prefix, "K"), K_theta, "V/rad", "pick-off (transducer) gain K_theta")
     e = pK * theta
     if noise:
-        e = e + builder.noise(f"{prefix}_w", "V", "pick-off voltage noise")
+        e = e + builder.noise(_name(prefix, "w"), "V", "pick-off voltage noise")
     return theta, theta_dot, pH, pJ, pc, pK, e
 
 
@@ -222,7 +226,7 @@ def add_rate_gyro(
     rate : CasADi expression [rad/s]
         Vehicle inertial rate about the gyro's input axis (a body-rate state, an input...).
     prefix : str
-        Name prefix of everything declared.
+        Name prefix of everything declared (``""``: no prefix, e.g. ``theta``, ``e``).
 
     Returns
     -------
@@ -233,13 +237,13 @@ def add_rate_gyro(
         positive(value, f"{prefix} {name}")
     positive(c, f"{prefix} c", allow_zero=True)
     theta, theta_dot, pH, pJ, pc, pK, e = _declare_gimbal(builder, prefix, H_r, J, c, K_theta, noise)
-    pk = builder.parameter(f"{prefix}_k", k, "N*m/rad", "gimbal restraining spring stiffness", lower=0.0)
-    builder.set_derivative(f"{prefix}_theta", theta_dot)
+    pk = builder.parameter(_name(prefix, "k"), k, "N*m/rad", "gimbal restraining spring stiffness", lower=0.0)
+    builder.set_derivative(_name(prefix, "theta"), theta_dot)
     builder.set_derivative(
-        f"{prefix}_theta_dot",
+        _name(prefix, "theta_dot"),
         rate_gyro_gimbal_acceleration(theta, theta_dot, rate, pH, pJ, pc, pk, small_angle=small_angle),
     )
-    builder.output(f"{prefix}_e", e, "V", "rate-gyro pick-off voltage (eq. 2.138)")
+    builder.output(_name(prefix, "e"), e, "V", "rate-gyro pick-off voltage (eq. 2.138)")
     return theta
 
 
@@ -262,11 +266,11 @@ def add_rate_integrating_gyro(
     positive(J, f"{prefix} J")
     positive(c, f"{prefix} c")
     theta, theta_dot, pH, pJ, pc, pK, e = _declare_gimbal(builder, prefix, H_r, J, c, K_theta, noise)
-    builder.set_derivative(f"{prefix}_theta", theta_dot)
+    builder.set_derivative(_name(prefix, "theta"), theta_dot)
     builder.set_derivative(
-        f"{prefix}_theta_dot", rate_integrating_gyro_gimbal_acceleration(theta_dot, rate, pH, pJ, pc)
+        _name(prefix, "theta_dot"), rate_integrating_gyro_gimbal_acceleration(theta_dot, rate, pH, pJ, pc)
     )
-    builder.output(f"{prefix}_e", e, "V", "rate-integrating-gyro pick-off voltage (eq. 2.141)")
+    builder.output(_name(prefix, "e"), e, "V", "rate-integrating-gyro pick-off voltage (eq. 2.141)")
     return theta
 
 
@@ -420,6 +424,9 @@ def vertical_gyro_angles(C_bh: Any) -> tuple[Any, Any]:
     -------
     (phi, theta) : scalars [rad]
     """
-    rows = B.matrix_entries(numeric(C_bh, "C_bh"), 3, 3)
+    try:
+        rows = B.matrix_entries(numeric(C_bh, "C_bh"), 3, 3)
+    except ValueError as exc:
+        raise ShapeError(f"C_bh must be a 3x3 rotation matrix: {exc}") from None
     dx, dy, dz = rows[0][2], rows[1][2], rows[2][2]
     return B.arctan2(dy, dz), -B.arcsin(B.clip(dx, -1.0, 1.0))

@@ -78,7 +78,9 @@ def test_kepler_against_brentq_and_symmetries():
     e = rng.uniform(0, 0.99, 300)
     E = o.solve_kepler(M, e)
     for Mk, ek, Ek in zip(M, e, E, strict=True):
-        ref = brentq(lambda x, Mk=Mk, ek=ek: x - ek * math.sin(x) - Mk, Mk - 1.0, Mk + 1.0, xtol=1e-15, rtol=1e-15)
+        ref = brentq(
+            lambda x, Mk=Mk, ek=ek: x - ek * math.sin(x) - Mk, Mk - 1.0, Mk + 1.0, xtol=1e-15, rtol=1e-15
+        )
         assert abs(Ek - ref) <= 1e-13 * max(1.0, abs(ref)) / (1 - ek)
     np.testing.assert_array_equal(o.solve_kepler(-M, e), -E)
     np.testing.assert_allclose(o.solve_kepler(M + 2 * math.pi, e), E + 2 * math.pi, rtol=0, atol=1e-13)
@@ -127,7 +129,9 @@ def test_true_eccentric_mean_conversions_quadrants_and_revolutions():
     np.testing.assert_allclose(o.true_anomaly_from_eccentric(E[4:], e[4:]), nu_b[4:], rtol=0, atol=5e-12)
     M = o.mean_anomaly_from_true(nu, e)
     assert np.all(np.diff(M, axis=1) > 0)
-    np.testing.assert_allclose(o.true_anomaly_from_mean(M[:3], e[:3]), np.broadcast_to(nu, M[:3].shape), atol=1e-12)
+    np.testing.assert_allclose(
+        o.true_anomaly_from_mean(M[:3], e[:3]), np.broadcast_to(nu, M[:3].shape), atol=1e-12
+    )
     np.testing.assert_allclose(o.mean_anomaly_from_eccentric(E, e), E - e * np.sin(E), atol=1e-14)
 
 
@@ -142,9 +146,13 @@ def test_hyperbolic_conversions():
     np.testing.assert_allclose(o.true_anomaly_from_hyperbolic(F, e), nu, atol=1e-12)
     N = o.hyperbolic_mean_anomaly_from_true(nu, e)
     np.testing.assert_allclose(o.true_anomaly_from_hyperbolic_mean(N, e), nu, atol=1e-11)
-    np.testing.assert_allclose(o.hyperbolic_mean_anomaly_from_hyperbolic(F, e), e * np.sinh(F) - F, atol=1e-12)
+    np.testing.assert_allclose(
+        o.hyperbolic_mean_anomaly_from_hyperbolic(F, e), e * np.sinh(F) - F, atol=1e-12
+    )
     # nu taken modulo 2 pi: the incoming branch written as 2 pi - x is -x
-    np.testing.assert_allclose(o.hyperbolic_anomaly_from_true(2 * math.pi - 0.5, 2.0), o.hyperbolic_anomaly_from_true(-0.5, 2.0))
+    np.testing.assert_allclose(
+        o.hyperbolic_anomaly_from_true(2 * math.pi - 0.5, 2.0), o.hyperbolic_anomaly_from_true(-0.5, 2.0)
+    )
 
 
 def test_perifocal_state_from_eccentric_matches_true_anomaly_form():
@@ -174,13 +182,18 @@ def test_time_since_periapsis_against_quadrature_of_eq_2_94(e):
     nu_max = math.acos(-1 / e) if e > 1 else math.pi
     for frac in (-0.9, -0.3, 0.1, 0.5, 0.95):
         nu = frac * nu_max
-        ref, _ = quad(lambda x: math.sqrt(p**3 / MU_EARTH) / (1 + e * math.cos(x)) ** 2, 0.0, nu, epsabs=0, epsrel=1e-13)
+        ref, _ = quad(
+            lambda x: math.sqrt(p**3 / MU_EARTH) / (1 + e * math.cos(x)) ** 2, 0.0, nu, epsabs=0, epsrel=1e-13
+        )
         np.testing.assert_allclose(o.time_since_periapsis(nu, p, e, MU_EARTH), ref, rtol=1e-10)
     if e < 1:
         # a full revolution adds one period
         T = o.period(p / (1 - e * e), MU_EARTH)
         np.testing.assert_allclose(
-            o.time_since_periapsis(0.4 + 2 * math.pi, p, e, MU_EARTH) - o.time_since_periapsis(0.4, p, e, MU_EARTH), T, rtol=1e-12
+            o.time_since_periapsis(0.4 + 2 * math.pi, p, e, MU_EARTH)
+            - o.time_since_periapsis(0.4, p, e, MU_EARTH),
+            T,
+            rtol=1e-12,
         )
 
 

@@ -62,7 +62,9 @@ def test_energy_and_semimajor_axis_two_ways():
     e = np.linalg.norm(o.eccentricity_vector(r, v, MU_EARTH), axis=-1)
     p = o.orbit_parameter(np.linalg.norm(np.cross(r, v), axis=-1), MU_EARTH)
     # a from shape (eq. 2.87) vs a from energy (vis-viva)
-    np.testing.assert_allclose(o.semimajor_axis(p, e), o.semimajor_axis_from_energy(energy, MU_EARTH), rtol=1e-9)
+    np.testing.assert_allclose(
+        o.semimajor_axis(p, e), o.semimajor_axis_from_energy(energy, MU_EARTH), rtol=1e-9
+    )
     assert np.isinf(o.semimajor_axis(7000.0, 1.0))
     assert np.isinf(o.semimajor_axis_from_energy(0.0, MU_EARTH))
 
@@ -118,7 +120,9 @@ def test_classification_and_tolerances():
     assert set(out.tolist()) <= set(o.CONIC_TYPES)
     r = np.array([7000.0, 0.0, 0.0])
     vc = math.sqrt(MU_EARTH / 7000.0)
-    v = np.array([[0, vc, 0], [0, 1.2 * vc, 0], [0, math.sqrt(2) * vc, 0], [0, 2 * vc, 0], [3.0, 0, 0], [0, 0, 0]])
+    v = np.array(
+        [[0, vc, 0], [0, 1.2 * vc, 0], [0, math.sqrt(2) * vc, 0], [0, 2 * vc, 0], [3.0, 0, 0], [0, 0, 0]]
+    )
     assert o.classify_orbit(r, v, MU_EARTH).tolist() == [
         "circle",
         "ellipse",
@@ -225,7 +229,13 @@ def test_integrated_orbit_conserves_h_e_energy_and_matches_kepler(e, rtol_ivp):
 
     def run(rtol):
         sol = solve_ivp(
-            _two_body_rhs(mu), (0, ts[-1]), np.concatenate([r0, v0]), "DOP853", t_eval=ts, rtol=rtol, atol=1e-14
+            _two_body_rhs(mu),
+            (0, ts[-1]),
+            np.concatenate([r0, v0]),
+            "DOP853",
+            t_eval=ts,
+            rtol=rtol,
+            atol=1e-14,
         )
         assert sol.success
         return sol.y[:3].T, sol.y[3:].T
@@ -335,7 +345,9 @@ def test_propagate_parabola_vs_barker_and_near_parabolic_continuity():
     assert np.max(np.linalg.norm(v - vk, axis=-1) / np.linalg.norm(vk, axis=-1)) < 1e-11
     # e = 1 -+ 1e-9 (psi ~ 0 throughout) agrees with the parabola to ~1e-8 (first order in e - 1)
     for de in (-1e-9, 1e-9):
-        r0e, v0e = o.state_from_elements(o.OrbitalElements(p, 1.0 + de, el.i, el.Omega, el.omega, -1.5), MU_EARTH)
+        r0e, v0e = o.state_from_elements(
+            o.OrbitalElements(p, 1.0 + de, el.i, el.Omega, el.omega, -1.5), MU_EARTH
+        )
         re, _ = o.propagate(r0e, v0e, dt[:50], MU_EARTH)
         assert np.max(np.linalg.norm(re - r[:50], axis=-1) / np.linalg.norm(r[:50], axis=-1)) < 1e-7
 
@@ -355,9 +367,13 @@ def test_propagate_edge_cases():
     vr = np.array([1.5 * math.sqrt(2 * MU_EARTH / 7000.0), 0, 0])
     rr, vv = o.propagate(r0, vr, np.array([10.0, 1000.0, 1e5]), MU_EARTH)
     np.testing.assert_allclose(rr[:, 1:], 0.0, atol=1e-9)
-    np.testing.assert_allclose(o.specific_energy(rr, vv, MU_EARTH), o.specific_energy(r0, vr, MU_EARTH), rtol=1e-12)
+    np.testing.assert_allclose(
+        o.specific_energy(rr, vv, MU_EARTH), o.specific_energy(r0, vr, MU_EARTH), rtol=1e-12
+    )
     # batch broadcasting of states against times
-    rb, vb = o.propagate(np.stack([r0, 2 * r0]), np.stack([v0, v0 / 2]), np.array([[1.0], [2.0], [3.0]]), MU_EARTH)
+    rb, vb = o.propagate(
+        np.stack([r0, 2 * r0]), np.stack([v0, v0 / 2]), np.array([[1.0], [2.0], [3.0]]), MU_EARTH
+    )
     assert rb.shape == (3, 2, 3)
 
 

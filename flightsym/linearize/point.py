@@ -1,0 +1,591 @@
+"""Exact linearization of a model at an operating point (reference chapter eqs. 2.68-2.71).
+
+About a point ``(ζ0, u0, ν0, p, t0)`` the state and output equations are expanded to first order,
+
+    d(δζ)/dt = f0 + A δζ + B δu + G δν,        δy = C δζ + D δu,
+
+with ``A = ∂f/∂ζ``, ``B = ∂f/∂u``, ``G = ∂f/∂ν`` (disturbance input), ``C = ∂h/∂ζ``, ``D = ∂h/∂u`` and
+``f0 = f(ζ0, u0, ν0, p, t0)`` (zero at an equilibrium; a non-equilibrium point is allowed and reported).
+For implicit models ``F(dζ/dt, ζ, u, ν, p, t) = 0`` the mass matrix ``E = ∂F/∂(dζ/dt)`` is evaluated at the
+point and the explicit matrices are formed as ``A = −E⁻¹ ∂F/∂ζ``, ``B = −E⁻¹ ∂F/∂u``, ``G = −E⁻¹ ∂F/∂ν``,
+with the partials taken at the point's own state derivative; a singular ``E`` raises
+:class:`~flightsym.errors.LinearizationError` naming the states involved.
+
+Every Jacobian is an exact CasADi SX Jacobian, compiled once per model in a :class:`Linearizer` (reuse it:
+``lin = Linearizer(model); lin(point)``).  Entries outside the symbolic sparsity pattern are exact zeros.
+
+Quaternion attitude states are replaced by a three-component body-frame attitude error ``δθ`` [rad]
+(``q = δq ⊗ q0`` with ``δq ≈ [δθ/2, 1]``, i.e. δθ is twice the vector part of the error quaternion), see
+:mod:`flightsym.linearize._quaternion`; the realization is then minimal.  Units follow the model's.
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from flightsym.errors import LinearizationError, ShapeError, SpecificationError, UnknownSignalError
+from flightsym.linearize._quaternion import (
+    attitude_error_basis,
+    attitude_error_projection,
+    reduced_state_names,
+)
+from flightsym.model import Model
+from flightsym.operating_point import OperatingPoint
+
+__all__ = ["LinearModel", "Linearizer", "linearize_point", "as_operating_point", "EQUILIBRIUM_TOL"]
+
+#: Largest |dζ/dt| [model units/s] at which a point still counts as an equilibrium.
+EQUILIBRIUM_TOL = 1e-8
+
+#: Relative size of the smallest singular value of E below which E counts as singular.
+SINGULAR_E_RTOL = 1e-12
+
+_POINT_KEYS = ("model", "t", "states", "inputs", "disturbances", "parameters", "outputs", "state_derivatives")
+
+
+def _frozen(a: Any) -> np.ndarray:
+    arr = np.array(a, dtype=float)
+    arr.setflags(write=False)
+    return arr
+
+
+@dataclass(frozen=True)
+class LinearModel:
+    """A frozen linear model ``dx/dt = f0 + A x + B u + G ν``, ``y = C x + D u`` with names and units.
+
+    Attributes
+    ----------
+    model_name : str
+    states, inputs, disturbances, outputs : tuple of str
+        Names in matrix order.
+    state_units, input_units, disturbance_units, output_units : tuple of str
+        Unit of each signal (after any rescaling).
+    A, B, G, C, D : numpy.ndarray
+        The matrices (read-only).
+    f0 : numpy.ndarray
+        State derivative at the point, in the linear model's state coordinates (zero at an equilibrium).
+    E : numpy.ndarray or None
+        Mass matrix ``∂F/∂(dζ/dt)`` of an implicit model at the point, in the model's own (unreduced)
+        state coordinates; ``None`` for explicit models.
+    operating_point : OperatingPoint
+        The point of the linearization.
+    A_structure, B_structure : numpy.ndarray of bool
+        Structural non-zeros of the exact Jacobians (entries outside are exact zeros).
+    T, P : numpy.ndarray
+        Map from linear-model states to the model's states (``δζ = T x``) and its left inverse
+        (``x = P δζ``); identities unless quaternions were reduced or states selected.
+    model_states : tuple of str
+        The model's own state names (the rows of ``T``).
+    roles : mapping
+        The model's role metadata (``speed``, ``alpha``, ``elevator``...), used by partition and modes.
+    """
+
+    model_name: str
+    states: tuple[str, ...]
+    inputs: tuple[str, ...]
+    disturbances: tuple[str, ...]
+    outputs: tuple[str, ...]
+    state_units: tuple[str, ...]
+    input_units: tuple[str, ...]
+    disturbance_units: tuple[str, ...]
+    output_units: tuple[str, ...]
+    A: np.ndarray
+    B: np.ndarray
+    G: np.ndarray
+    C: np.ndarray
+    D: np.ndarray
+    f0: np.ndarray
+    E: np.ndarray | None = None
+    operating_point: OperatingPoint | None = field(default=None, repr=False)
+    A_structure: np.ndarray | None = field(default=None, repr=False)
+    B_structure: np.ndarray | None = field(default=None, repr=False)
+    T: np.ndarray | None = field(default=None, repr=False)
+    P: np.ndarray | None = field(default=None, repr=False)
+    model_states: tuple[str, ...] = ()
+    roles: Mapping[str, str] = field(default_factory=dict, repr=False)
+
+    def __post_init__(self) -> None:
+        nx, nu, nd, ny = len(self.states), len(self.inputs), len(self.disturbances), len(self.outputs)
+        expect = {"A": (nx, nx), "B": (nx, nu), "G": (nx, nd), "C": (ny, nx), "D": (ny, nu), "f0": (nx,)}
+        for name, shape in expect.items():
+            arr = np.asarray(getattr(self, name), dtype=float)
+            if arr.shape != shape:
+                raise ShapeError(f"linear model matrix {name}: expected shape {shape}, got {arr.shape}")
+            object.__setattr__(self, name, _frozen(arr))
+        for names, units, what in ((self.states, self.state_units, "state"), (self.inputs, self.input_units, "input"),
+                                   (self.disturbances, self.disturbance_units, "disturbance"),
+                                   (self.outputs, self.output_units, "output")):
+            if len(names) != len(units):
+                raise ShapeError(f"{len(names)} {what} names but {len(units)} units")
+            if len(set(names)) != len(names):
+                raise SpecificationError(f"duplicate {what} names in {list(names)}")
+        if self.A_structure is None:
+            object.__setattr__(self, "A_structure", self.A != 0)
+        if self.B_structure is None:
+            object.__setattr__(self, "B_structure", self.B != 0)
+        if self.T is None:
+            object.__setattr__(self, "T", np.eye(nx))
+        if self.P is None:
+            object.__setattr__(self, "P", np.eye(nx))
+        if not self.model_states:
+            object.__setattr__(self, "model_states", tuple(self.states))
+        for name in ("A_structure", "B_structure", "T", "P", "E"):
+            v = getattr(self, name)
+            if v is not None:
+                arr = np.array(v)
+                arr.setflags(write=False)
+                object.__setattr__(self, name, arr)
+
+    # -- introspection ------------------------------------------------------------------------------
+    @property
+    def nx(self) -> int:
+        """Number of states."""
+        return len(self.states)
+
+    @property
+    def is_equilibrium(self) -> bool:
+        """Whether the point is an equilibrium: ``max |f0| <= EQUILIBRIUM_TOL``."""
+        return self.max_derivative <= EQUILIBRIUM_TOL
+
+    @property
+    def max_derivative(self) -> float:
+        """``max |f0|`` over the states [model units/s]."""
+        return float(np.max(np.abs(self.f0))) if self.f0.size else 0.0
+
+    @property
+    def nonzero_derivatives(self) -> dict[str, float]:
+        """``{state: f0}`` for the states whose derivative at the point exceeds ``EQUILIBRIUM_TOL``."""
+        return {n: float(v) for n, v in zip(self.states, self.f0, strict=True) if abs(v) > EQUILIBRIUM_TOL}
+
+    def units(self) -> dict[str, str]:
+        """``{name: unit}`` of every state, input, disturbance and output."""
+        out: dict[str, str] = {}
+        for names, units in ((self.outputs, self.output_units), (self.disturbances, self.disturbance_units),
+                             (self.inputs, self.input_units), (self.states, self.state_units)):
+            out.update(zip(names, units, strict=True))
+        return out
+
+    def eigenvalues(self) -> np.ndarray:
+        """Eigenvalues of ``A`` [1/s], sorted by real part then imaginary part."""
+        ev = np.linalg.eigvals(self.A) if self.nx else np.zeros(0, complex)
+        return ev[np.lexsort((ev.imag, ev.real))]
+
+    def descriptor(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Descriptor form ``(E, E A, E B, E G)`` of ``E dx/dt = (E A) x + (E B) u + (E G) ν``.
+
+        Only for unreduced linear models of implicit models; the identity ``E`` otherwise.
+        """
+        E = self.E if (self.E is not None and self.E.shape == self.A.shape) else np.eye(self.nx)
+        return E, E @ self.A, E @ self.B, E @ self.G
+
+    # -- conversions --------------------------------------------------------------------------------
+    def to_statespace(self, *, disturbances: bool = False):
+        """A ``control.StateSpace`` with state, input and output names carried over.
+
+        With ``disturbances=True`` the disturbance inputs are appended to the control inputs (``[B G]``).
+        The only place below the design layer that imports python-control.
+        """
+        import control  # noqa: PLC0415 - kept local: control is a design-layer dependency
+
+        B, D, inputs = self.B, self.D, list(self.inputs)
+        if disturbances:
+            B = np.hstack([self.B, self.G])
+            D = np.hstack([self.D, np.zeros((len(self.outputs), len(self.disturbances)))])
+            inputs += list(self.disturbances)
+        ny = len(self.outputs)
+        C = self.C if ny else np.zeros((0, self.nx))
+        return control.ss(self.A, B, C, D if ny else np.zeros((0, B.shape[1])), states=list(self.states),
+                          inputs=inputs, outputs=list(self.outputs), name=self.model_name)
+
+    @classmethod
+    def from_statespace(cls, sys: Any, *, units: Mapping[str, str] | None = None,
+                        model_name: str | None = None) -> LinearModel:
+        """A :class:`LinearModel` from a ``control.StateSpace`` (names from its signal names; ``f0 = 0``)."""
+        units = dict(units or {})
+        states = tuple(sys.state_labels)
+        inputs = tuple(sys.input_labels)
+        outputs = tuple(sys.output_labels)
+        A, B, C, D = (np.asarray(m, dtype=float) for m in (sys.A, sys.B, sys.C, sys.D))
+        return cls(
+            model_name=model_name or str(getattr(sys, "name", "statespace")),
+            states=states, inputs=inputs, disturbances=(), outputs=outputs,
+            state_units=tuple(units.get(n, "1") for n in states),
+            input_units=tuple(units.get(n, "1") for n in inputs),
+            disturbance_units=(), output_units=tuple(units.get(n, "1") for n in outputs),
+            A=A, B=B, G=np.zeros((len(states), 0)), C=C.reshape(len(outputs), len(states)),
+            D=D.reshape(len(outputs), len(inputs)), f0=np.zeros(len(states)),
+        )
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready representation (names, units, matrices as lists of rows, the operating point)."""
+        return {
+            "model": self.model_name,
+            "states": list(self.states), "inputs": list(self.inputs), "outputs": list(self.outputs),
+            "disturbances": list(self.disturbances),
+            "A": self.A.tolist(), "B": self.B.tolist(), "C": self.C.tolist(), "D": self.D.tolist(),
+            "G": self.G.tolist(), "f0": self.f0.tolist(), "is_equilibrium": self.is_equilibrium,
+            "units": self.units(),
+            "operating_point": self.operating_point.as_dict() if self.operating_point is not None else None,
+        }
+
+    # -- selection (implemented in flightsym.linearize.select) ----------------------------------------
+    def select(self, states: Sequence[str] | None = None, inputs: Sequence[str] | None = None,
+               outputs: Sequence[str] | None = None, disturbances: Sequence[str] | None = None) -> LinearModel:
+        """Subsystem with the named signals in the given order (see :func:`~flightsym.linearize.select.select`)."""
+        from flightsym.linearize.select import select
+
+        return select(self, states=states, inputs=inputs, outputs=outputs, disturbances=disturbances)
+
+    def rescale(self, **scales: Any) -> LinearModel:
+        """Rescaled copy (see :func:`~flightsym.linearize.select.rescale`)."""
+        from flightsym.linearize.select import rescale
+
+        return rescale(self, **scales)
+
+    def partition(self, **kw: Any):
+        """Longitudinal / lateral-directional split (see :func:`~flightsym.linearize.select.partition`)."""
+        from flightsym.linearize.select import partition
+
+        return partition(self, **kw)
+
+
+# ---------------------------------------------------------------------------------------------------
+# Operating-point normalization
+# ---------------------------------------------------------------------------------------------------
+def as_operating_point(model: Model, point: Any) -> OperatingPoint:
+    """Turn ``point`` into an :class:`OperatingPoint` of ``model``.
+
+    Accepts an ``OperatingPoint``; anything with an ``operating_point`` attribute (a trim result); a nested
+    mapping like :meth:`OperatingPoint.as_dict` (keys ``states``, ``inputs``, ``disturbances``,
+    ``parameters``, ``t``); or a flat mapping ``{name: value}`` of states (all required), inputs (all or
+    none; none means zero), disturbances (likewise), parameter overrides and ``t``.
+    """
+    depth = 0
+    while not isinstance(point, (OperatingPoint, Mapping)) and hasattr(point, "operating_point") and depth < 3:
+        point = point.operating_point
+        depth += 1
+    if isinstance(point, OperatingPoint):
+        if point.model_name != model.name:
+            raise SpecificationError(
+                f"the operating point belongs to model {point.model_name!r}, not {model.name!r}"
+            )
+        if point.x.shape != (model.nx,) or point.u.shape != (model.nu,) or point.p.shape != (len(model.parameters),):
+            raise ShapeError(f"the operating point does not match the signals of model {model.name!r}")
+        return point
+    if not isinstance(point, Mapping):
+        raise SpecificationError(
+            f"cannot linearize at a {type(point).__name__}: give an OperatingPoint, a trim result, "
+            "a Trajectory or a mapping of named values"
+        )
+    if "states" in point and isinstance(point["states"], Mapping):
+        unknown = [k for k in point if k not in _POINT_KEYS]
+        if unknown:
+            raise UnknownSignalError(str(unknown[0]), "operating-point key", _POINT_KEYS)
+        return OperatingPoint.from_model(model, point["states"], point.get("inputs") or None,
+                                         point.get("disturbances") or None, point.get("parameters") or None,
+                                         float(point.get("t", 0.0)))
+    groups: dict[str, dict[str, float]] = {"states": {}, "inputs": {}, "disturbances": {}, "parameters": {}}
+    t = 0.0
+    for key, value in point.items():
+        if key == "t":
+            t = float(value)
+            continue
+        for kind in groups:
+            if key in model.group(kind):
+                groups[kind][key] = value
+                break
+        else:
+            known = model.states.names + model.inputs.names + model.disturbances.names + model.parameters.names
+            raise UnknownSignalError(str(key), "signal", known + ("t",))
+    return OperatingPoint.from_model(model, groups["states"], groups["inputs"] or None,
+                                     groups["disturbances"] or None, groups["parameters"] or None, t)
+
+
+# ---------------------------------------------------------------------------------------------------
+# Compiled Jacobians
+# ---------------------------------------------------------------------------------------------------
+def _pack(mats: Sequence[ca.SX]) -> tuple[ca.SX, list[tuple[int, int, int]]]:
+    layout, cols, off = [], [], 0
+    for m in mats:
+        d = ca.densify(m)
+        layout.append((off, d.shape[0], d.shape[1]))
+        off += d.shape[0] * d.shape[1]
+        cols.append(ca.vec(d))
+    return (ca.vertcat(*cols) if cols else ca.SX(0, 1)), layout
+
+
+def _structure(J: ca.SX) -> np.ndarray:
+    """Boolean mask of the structural non-zeros of a symbolic Jacobian."""
+    return np.asarray(ca.DM(J.sparsity(), 1).full(), dtype=float) != 0
+
+
+def _unpack(buf: np.ndarray, layout: list[tuple[int, int, int]]) -> list[np.ndarray]:
+    """Split a packed column (or ``(L, N)`` batch) into matrices (column-major vec, as CasADi)."""
+    out = []
+    for off, r, c in layout:
+        seg = buf[off:off + r * c]
+        if buf.ndim == 1:
+            out.append(seg.reshape(c, r).T)
+        else:
+            out.append(np.moveaxis(seg.reshape(c, r, -1), -1, 0).transpose(0, 2, 1))
+    return out
+
+
+class Linearizer:
+    """Exact Jacobians of a model compiled once; call it on operating points.
+
+    ``Linearizer(model)(point)`` returns a :class:`LinearModel`; :meth:`matrices` is the raw fast path
+    (full model coordinates, no name handling) and :meth:`batch` evaluates many points at once through
+    CasADi ``map`` with threads.  Instances are immutable apart from internal evaluation buffers
+    (guarded by a lock) and a cache of mapped functions.
+
+    Parameters
+    ----------
+    model : Model
+    reduce_quaternions : bool
+        Replace each quaternion by a three-component attitude error (module docstring).  Default True.
+    """
+
+    def __init__(self, model: Model, *, reduce_quaternions: bool = True):
+        if not isinstance(model, Model):
+            raise SpecificationError(f"Linearizer needs a flightsym Model, got {type(model).__name__}")
+        self.model = model
+        self.reduce_quaternions = bool(reduce_quaternions) and bool(model.quaternions)
+        S = model.symbols
+        self.A_structure = _structure(ca.jacobian(S.f, S.x))
+        self.B_structure = _structure(ca.jacobian(S.f, S.u))
+        self.G_structure = _structure(ca.jacobian(S.f, S.nu))
+        hC, hD = ca.jacobian(S.h, S.x), ca.jacobian(S.h, S.u)
+        args = [S.x, S.u, S.nu, S.p, S.t]
+        if model.implicit:
+            Fx, Fu, Fnu = ca.jacobian(S.F, S.x), ca.jacobian(S.F, S.u), ca.jacobian(S.F, S.nu)
+            packed, self._layout = _pack([S.F, S.E, Fx, Fu, Fnu, S.h, hC, hD])
+            self.function = ca.Function(f"{model.name}_linearization_implicit", [S.xdot] + args, [packed],
+                                        ["xdot", "x", "u", "nu", "p", "t"], ["J"])
+        else:
+            A, B, G = ca.jacobian(S.f, S.x), ca.jacobian(S.f, S.u), ca.jacobian(S.f, S.nu)
+            packed, self._layout = _pack([S.f, A, B, G, S.h, hC, hD])
+            self.function = ca.Function(f"{model.name}_linearization", args, [packed],
+                                        ["x", "u", "nu", "p", "t"], ["J"])
+        self._size = int(packed.shape[0])
+        self._lock = threading.Lock()
+        self._buffer, self._trigger = self.function.buffer()
+        self._out = np.zeros(self._size)
+        self._buffer.set_res(0, memoryview(self._out))
+        self._maps: dict[int, ca.Function] = {}
+        # Quaternion bookkeeping
+        self._q_idx = [model.states.indices(q) for q in model.quaternions] if self.reduce_quaternions else []
+        self.states = self._reduced_names()
+
+    # -- names --------------------------------------------------------------------------------------
+    def _reduced_names(self) -> tuple[str, ...]:
+        m = self.model
+        if not self._q_idx:
+            return m.states.names
+        replaced = {idx[0]: names for idx, names in zip(self._q_idx, reduced_state_names(m.quaternions), strict=True)}
+        dropped = {i for idx in self._q_idx for i in idx[1:]}
+        out: list[str] = []
+        for i, n in enumerate(m.states.names):
+            if i in replaced:
+                out.extend(replaced[i])
+            elif i not in dropped and i not in {idx[0] for idx in self._q_idx}:
+                out.append(n)
+        return tuple(out)
+
+    def _state_units(self) -> tuple[str, ...]:
+        m = self.model
+        units = m.states.units
+        return tuple(units.get(n, "rad") for n in self.states)
+
+    def reduction(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(T, P)`` at state(s) ``x`` (``(nx,)`` or ``(N, nx)``): ``δζ = T δx_lin``, ``δx_lin = P δζ``."""
+        x = np.asarray(x, dtype=float)
+        nx = self.model.nx
+        batch = x.shape[:-1]
+        if not self._q_idx:
+            eye = np.eye(nx)
+            return np.broadcast_to(eye, batch + (nx, nx)), np.broadcast_to(eye, batch + (nx, nx))
+        nr = len(self.states)
+        T = np.zeros(batch + (nx, nr))
+        P = np.zeros(batch + (nr, nx))
+        q_first = {idx[0]: idx for idx in self._q_idx}
+        in_quat = {i for idx in self._q_idx for i in idx}
+        col = 0
+        for i in range(nx):
+            if i in q_first:
+                idx = q_first[i]
+                q = x[..., idx]
+                T[..., idx, col:col + 3] = attitude_error_basis(q)
+                P[..., col:col + 3, idx] = attitude_error_projection(q)
+                col += 3
+            elif i not in in_quat:
+                T[..., i, col] = 1.0
+                P[..., col, i] = 1.0
+                col += 1
+        return T, P
+
+    def quaternion_rate_basis(self, xdot: np.ndarray) -> np.ndarray:
+        """``dT/dt`` given the state derivative(s) (``T`` is linear in the quaternion components)."""
+        xdot = np.asarray(xdot, dtype=float)
+        nx = self.model.nx
+        Td = np.zeros(xdot.shape[:-1] + (nx, len(self.states)))
+        if not self._q_idx:
+            return Td
+        col_of = {}
+        col = 0
+        in_quat = {i for idx in self._q_idx for i in idx}
+        q_first = {idx[0]: idx for idx in self._q_idx}
+        for i in range(nx):
+            if i in q_first:
+                col_of[i] = col
+                col += 3
+            elif i not in in_quat:
+                col += 1
+        for first, idx in q_first.items():
+            c = col_of[first]
+            Td[..., idx, c:c + 3] = attitude_error_basis(xdot[..., idx])
+        return Td
+
+    # -- evaluation ---------------------------------------------------------------------------------
+    def matrices(self, x: np.ndarray, u: np.ndarray, nu: np.ndarray, p: np.ndarray,
+                 t: float = 0.0) -> dict[str, np.ndarray]:
+        """Raw matrices in the model's own coordinates: ``f0, A, B, G, h, C, D`` (+ ``E``, implicit models).
+
+        Arguments are float arrays in declared order (not validated: this is the fast path).
+        """
+        args = [np.ascontiguousarray(a, dtype=float) for a in (x, u, nu, p)] + [np.array([float(t)])]
+        if not self.model.implicit:
+            with self._lock:
+                for i, a in enumerate(args):
+                    self._buffer.set_arg(i, memoryview(a))
+                self._trigger()
+                f, A, B, G, h, C, D = _unpack(self._out.copy(), self._layout)
+            return {"f0": f.ravel(), "A": A, "B": B, "G": G, "h": h.ravel(), "C": C, "D": D}
+        nx = self.model.nx
+        with self._lock:
+            xd = np.zeros(nx)
+            self._buffer.set_arg(0, memoryview(xd))
+            for i, a in enumerate(args):
+                self._buffer.set_arg(i + 1, memoryview(a))
+            self._trigger()
+            F0, E, _, _, _, h, C, D = _unpack(self._out.copy(), self._layout)
+            E = E.copy()
+            xdot0 = self._solve_E(E, -F0.ravel(), x)
+            self._buffer.set_arg(0, memoryview(xdot0))
+            self._trigger()
+            _, _, Fx, Fu, Fnu, _, _, _ = _unpack(self._out.copy(), self._layout)
+        sol = np.linalg.solve(E, np.hstack([Fx, Fu, Fnu]))
+        A = np.where(self.A_structure, -sol[:, :nx], 0.0)
+        B = np.where(self.B_structure, -sol[:, nx:nx + self.model.nu], 0.0)
+        G = np.where(self.G_structure, -sol[:, nx + self.model.nu:], 0.0)
+        return {"f0": xdot0, "A": A, "B": B, "G": G, "h": h.ravel(), "C": C, "D": D, "E": E}
+
+    def _solve_E(self, E: np.ndarray, rhs: np.ndarray, x: np.ndarray) -> np.ndarray:
+        s = np.linalg.svd(E, compute_uv=False)
+        if s.size and (not np.all(np.isfinite(E)) or s[-1] <= SINGULAR_E_RTOL * max(s[0], 1e-300)):
+            raise self._singular_error(E, x)
+        return np.linalg.solve(E, rhs)
+
+    def _singular_error(self, E: np.ndarray, x: np.ndarray) -> LinearizationError:
+        names = self.model.states.names
+        if np.all(np.isfinite(E)):
+            U, s, Vt = np.linalg.svd(E)
+            v, w = np.abs(Vt[-1]), np.abs(U[:, -1])
+            states = [names[i] for i in np.flatnonzero(v > 0.1 * v.max())]
+            eqs = [self.model.equation_names[i] for i in np.flatnonzero(w > 0.1 * w.max())]
+            detail = f"smallest singular value {s[-1]:.3g} of {s[0]:.3g}"
+        else:
+            bad = np.argwhere(~np.isfinite(E))
+            states = sorted({names[j] for _, j in bad})
+            eqs = sorted({self.model.equation_names[i] for i, _ in bad})
+            detail = "non-finite entries"
+        point = ", ".join(f"{n}={v:.6g}" for n, v in zip(names, np.asarray(x, dtype=float), strict=True))
+        return LinearizationError(
+            f"{self.model.name}: the mass matrix E = dF/d(xdot) is singular at the point ({detail}); "
+            f"the derivatives of state(s) {', '.join(states)} cannot be resolved from equation(s) "
+            f"{', '.join(eqs)}; point: {point}"
+        )
+
+    def mapped(self, n: int) -> ca.Function:
+        """The compiled Jacobian function mapped over ``n`` points (threads; cached per ``n``)."""
+        if n not in self._maps:
+            import os
+
+            self._maps[n] = self.function.map(n, "thread", max(1, min(os.cpu_count() or 1, 8)))
+        return self._maps[n]
+
+    def batch(self, xs: np.ndarray, us: np.ndarray, nus: np.ndarray, p: np.ndarray,
+              ts: np.ndarray) -> dict[str, np.ndarray]:
+        """Raw matrices at ``N`` points (arrays ``(N, n)``; ``p`` one set ``(np,)``); results ``(N, ...)``.
+
+        For implicit models a singular ``E`` at any point raises :class:`LinearizationError` naming the
+        sample index and the states.
+        """
+        xs = np.asarray(xs, dtype=float)
+        N = xs.shape[0]
+        fn = self.mapped(N)
+        cols = [np.ascontiguousarray(np.asarray(a, dtype=float).reshape(N, -1).T) for a in (xs, us, nus)]
+        pcol = np.ascontiguousarray(np.broadcast_to(np.asarray(p, dtype=float).reshape(-1, 1), (len(p), N)))
+        tcol = np.asarray(ts, dtype=float).reshape(1, N)
+        if not self.model.implicit:
+            out = np.asarray(fn(*cols, pcol, tcol), dtype=float).reshape(self._size, N)
+            f, A, B, G, h, C, D = _unpack(out, self._layout)
+            return {"f0": f[..., 0], "A": A, "B": B, "G": G, "h": h[..., 0], "C": C, "D": D}
+        nx, nu = self.model.nx, self.model.nu
+        out = np.asarray(fn(np.zeros((nx, N)), *cols, pcol, tcol), dtype=float).reshape(self._size, N)
+        F0, E, _, _, _, h, C, D = _unpack(out, self._layout)
+        s = np.linalg.svd(E, compute_uv=False)
+        bad = np.flatnonzero(~np.all(np.isfinite(E), axis=(1, 2)) | (s[:, -1] <= SINGULAR_E_RTOL * s[:, 0]))
+        if bad.size:
+            err = self._singular_error(E[bad[0]], xs[bad[0]])
+            raise LinearizationError(f"at sample {int(bad[0])} (of {bad.size} singular): {err}")
+        xdot0 = np.linalg.solve(E, -F0)[..., 0]
+        out = np.asarray(fn(np.ascontiguousarray(xdot0.T), *cols, pcol, tcol), dtype=float).reshape(self._size, N)
+        _, _, Fx, Fu, Fnu, _, _, _ = _unpack(out, self._layout)
+        sol = np.linalg.solve(E, np.concatenate([Fx, Fu, Fnu], axis=2))
+        return {"f0": xdot0, "A": np.where(self.A_structure, -sol[..., :nx], 0.0),
+                "B": np.where(self.B_structure, -sol[..., nx:nx + nu], 0.0),
+                "G": np.where(self.G_structure, -sol[..., nx + nu:], 0.0), "h": h[..., 0], "C": C, "D": D, "E": E}
+
+    def __call__(self, point: Any) -> LinearModel:
+        """The :class:`LinearModel` at ``point`` (see :func:`as_operating_point`)."""
+        op = as_operating_point(self.model, point)
+        raw = self.matrices(op.x, op.u, op.nu, op.p, op.t)
+        return self._assemble(raw, op)
+
+    def _assemble(self, raw: Mapping[str, np.ndarray], op: OperatingPoint) -> LinearModel:
+        m = self.model
+        A, B, G, C, D, f0 = raw["A"], raw["B"], raw["G"], raw["C"], raw["D"], raw["f0"]
+        As, Bs = self.A_structure, self.B_structure
+        T = P = None
+        if self._q_idx:
+            T, P = self.reduction(op.x)
+            A, B, G, C, f0 = P @ A @ T, P @ B, P @ G, C @ T, P @ f0
+            Tn, Pn = np.abs(T) > 0, np.abs(P) > 0
+            As = (Pn.astype(int) @ As.astype(int) @ Tn.astype(int)) > 0
+            Bs = (Pn.astype(int) @ Bs.astype(int)) > 0
+            A = np.where(As, A, 0.0)
+        return LinearModel(
+            model_name=m.name, states=self.states, inputs=m.inputs.names, disturbances=m.disturbances.names,
+            outputs=m.outputs.names, state_units=self._state_units(), input_units=tuple(m.inputs.units.values()),
+            disturbance_units=tuple(m.disturbances.units.values()), output_units=tuple(m.outputs.units.values()),
+            A=A, B=B, G=G, C=C, D=D, f0=f0, E=raw.get("E"), operating_point=op, A_structure=As, B_structure=Bs,
+            T=T, P=P, model_states=m.states.names, roles=dict(m.metadata.get("roles", {}) or {}),
+        )
+
+
+def linearize_point(model: Model | Linearizer, point: Any, *, reduce_quaternions: bool = True) -> LinearModel:
+    """Linearize ``model`` at ``point`` (builds a :class:`Linearizer`; reuse one for many points)."""
+    lin = model if isinstance(model, Linearizer) else Linearizer(model, reduce_quaternions=reduce_quaternions)
+    return lin(point)
+
+
+def with_matrices(lin: LinearModel, **changes: Any) -> LinearModel:
+    """A copy of ``lin`` with some fields replaced (validated again)."""
+    return replace(lin, **changes)

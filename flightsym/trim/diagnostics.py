@@ -1,0 +1,150 @@
+"""Trim diagnostics: what was solved, whether it could be, and what happened.
+
+Before solving, :class:`Diagnostics` records the named unknowns and equations and a structural check from
+the sparsity of the trim Jacobian ``∂g/∂z``: equations that no free variable can affect (``dead_equations``)
+and free variables that affect no equation (``dead_unknowns``), plus the structural rank.  After solving it
+adds the residual of every equation by name, the active bounds, the condition number of the trim Jacobian
+and, for a failure, the nearest (bounded) least-squares point and the equations left unsatisfied.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+from flightsym.model import FrozenMapping
+
+__all__ = ["Diagnostics"]
+
+
+def _num(v: float) -> float | None:
+    return float(v) if math.isfinite(v) else None
+
+
+@dataclass(frozen=True)
+class Diagnostics:
+    """Everything known about one trim problem and its solution.
+
+    Attributes
+    ----------
+    unknowns : tuple of str
+        Free variables in solver order.
+    unknown_kinds : mapping
+        ``{name: "state" | "input" | "parameter"}``.
+    equations : tuple of str
+        Equality constraints (``der(NAME)``, ``out(NAME)``).
+    inequalities : tuple of str
+        Output inequality constraints.
+    dead_equations, dead_unknowns : tuple of str
+        Structural defects found from the Jacobian sparsity.
+    structural_rank : int
+        Structural rank of the trim Jacobian.
+    residuals : mapping
+        Residual of every equation by name at the returned point (model units).
+    active_bounds : mapping
+        ``{name: "lower" | "upper"}`` for free variables on a bound.
+    condition_number : float
+        2-norm condition number of the trim Jacobian at the returned point (``inf`` if rank deficient).
+    unsatisfied : tuple of str
+        Equations whose residual exceeds the tolerance.
+    nearest : mapping
+        For a failure: the free variables at the nearest least-squares point (bounds honoured).
+    solver : str
+        ``"newton"`` (bounded damped Gauss-Newton) or ``"ipopt"``.
+    notes : tuple of str
+        Human-readable remarks (structural warnings, fall-backs taken).
+    """
+
+    unknowns: tuple[str, ...] = ()
+    unknown_kinds: Mapping[str, str] = field(default_factory=dict)
+    equations: tuple[str, ...] = ()
+    inequalities: tuple[str, ...] = ()
+    dead_equations: tuple[str, ...] = ()
+    dead_unknowns: tuple[str, ...] = ()
+    structural_rank: int = 0
+    residuals: Mapping[str, float] = field(default_factory=dict)
+    active_bounds: Mapping[str, str] = field(default_factory=dict)
+    bound_values: Mapping[str, float] = field(default_factory=dict)
+    condition_number: float = math.nan
+    unsatisfied: tuple[str, ...] = ()
+    nearest: Mapping[str, float] = field(default_factory=dict)
+    solver: str = ""
+    tolerance: float = math.nan
+    notes: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        for name in ("unknown_kinds", "residuals", "active_bounds", "bound_values", "nearest"):
+            object.__setattr__(self, name, FrozenMapping(getattr(self, name)))
+
+    @property
+    def n_unknowns(self) -> int:
+        """Number of free variables."""
+        return len(self.unknowns)
+
+    @property
+    def n_equations(self) -> int:
+        """Number of equality constraints."""
+        return len(self.equations)
+
+    @property
+    def structurally_sound(self) -> bool:
+        """No dead equation, no dead unknown, and full structural rank."""
+        return (not self.dead_equations and not self.dead_unknowns
+                and self.structural_rank == min(self.n_unknowns, self.n_equations))
+
+    def updated(self, **changes: Any) -> Diagnostics:
+        """A copy with some fields replaced."""
+        return replace(self, **changes)
+
+    def counts(self) -> str:
+        """``"10 unknowns (alpha, ...), 10 equations (der(V), ...)"``."""
+        return (f"{self.n_unknowns} unknowns ({', '.join(self.unknowns) or 'none'}), "
+                f"{self.n_equations} equations ({', '.join(self.equations) or 'none'})"
+                + (f", {len(self.inequalities)} inequalities" if self.inequalities else ""))
+
+    def describe_bounds(self) -> str:
+        """``"elevator at its lower bound -0.349"`` for each active bound."""
+        return ", ".join(f"{n} ({self.unknown_kinds.get(n, '?')}) at its {side} bound {self.bound_values.get(n, math.nan):.6g}"
+                         for n, side in self.active_bounds.items())
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready representation (non-finite numbers become ``None``)."""
+        return {
+            "unknowns": list(self.unknowns),
+            "unknown_kinds": dict(self.unknown_kinds),
+            "n_unknowns": self.n_unknowns,
+            "equations": list(self.equations),
+            "n_equations": self.n_equations,
+            "inequalities": list(self.inequalities),
+            "dead_equations": list(self.dead_equations),
+            "dead_unknowns": list(self.dead_unknowns),
+            "structural_rank": self.structural_rank,
+            "residuals": {k: _num(v) for k, v in self.residuals.items()},
+            "active_bounds": dict(self.active_bounds),
+            "condition_number": _num(self.condition_number),
+            "unsatisfied": list(self.unsatisfied),
+            "nearest": {k: _num(v) for k, v in self.nearest.items()},
+            "solver": self.solver,
+            "tolerance": _num(self.tolerance),
+            "notes": list(self.notes),
+        }
+
+    def summary(self) -> str:
+        """A multi-line readable account."""
+        lines = [self.counts()]
+        if self.dead_equations:
+            lines.append(f"equations no free variable affects: {', '.join(self.dead_equations)}")
+        if self.dead_unknowns:
+            lines.append(f"free variables that affect no equation: {', '.join(self.dead_unknowns)}")
+        if self.residuals:
+            worst = max(self.residuals.values(), key=abs, default=0.0)
+            lines.append(f"max |residual| {abs(worst):.3g} (tolerance {self.tolerance:.3g}); "
+                         f"condition number {self.condition_number:.3g}")
+        if self.active_bounds:
+            lines.append(f"active bounds: {self.describe_bounds()}")
+        if self.unsatisfied:
+            lines.append("unsatisfied: " + ", ".join(f"{e} = {self.residuals[e]:.3g}" for e in self.unsatisfied))
+        lines.extend(self.notes)
+        return "\n".join(lines)

@@ -1,0 +1,134 @@
+"""The frozen result of a trim: an operating point plus the record of how it was found."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from flightsym.model import FrozenMapping
+from flightsym.operating_point import OperatingPoint
+from flightsym.trim.diagnostics import Diagnostics
+from flightsym.trim.spec import TrimSpec
+
+__all__ = ["TrimResult"]
+
+
+@dataclass(frozen=True)
+class TrimResult:
+    """Outcome of :func:`flightsym.trim.trim`.
+
+    ``simulate(model, result, ...)`` and linearization accept it directly (through :attr:`x` and
+    :attr:`operating_point`).  A failed trim (``success`` False) still carries the point where the solver
+    stopped -- the nearest least-squares point -- and full :attr:`diagnostics`; never use it as an
+    equilibrium without checking ``success``.
+
+    Attributes
+    ----------
+    model_name, condition : str
+    arguments : mapping
+        Condition arguments.
+    success : bool
+    operating_point : OperatingPoint
+        Named states, inputs, parameters, outputs and state derivatives at the returned point.
+    free : mapping
+        ``{name: value}`` of the free variables.
+    residuals : mapping
+        Residual of every trim equation by name.
+    residual : float
+        Largest absolute trim-equation residual.
+    iterations : int
+    wall_time : float
+        Seconds spent in :func:`trim` (problem set-up included).
+    diagnostics : Diagnostics
+    spec : TrimSpec
+    message : str
+    """
+
+    model_name: str
+    condition: str
+    arguments: Mapping[str, Any]
+    success: bool
+    operating_point: OperatingPoint
+    free: Mapping[str, float]
+    residuals: Mapping[str, float]
+    residual: float
+    iterations: int
+    wall_time: float
+    diagnostics: Diagnostics
+    spec: TrimSpec = field(repr=False)
+    message: str = ""
+
+    def __post_init__(self) -> None:
+        for name in ("arguments", "free", "residuals"):
+            object.__setattr__(self, name, FrozenMapping(getattr(self, name)))
+
+    # -- the operating point ------------------------------------------------------------------------
+    @property
+    def x(self) -> np.ndarray:
+        """State vector in declared order (what ``simulate`` takes as ``x0``)."""
+        return self.operating_point.x
+
+    @property
+    def u(self) -> np.ndarray:
+        """Input vector in declared order."""
+        return self.operating_point.u
+
+    @property
+    def p(self) -> np.ndarray:
+        """Parameter vector in declared order."""
+        return self.operating_point.p
+
+    @property
+    def states(self) -> dict[str, float]:
+        """Named states."""
+        return self.operating_point.states
+
+    @property
+    def inputs(self) -> dict[str, float]:
+        """Named inputs."""
+        return self.operating_point.inputs
+
+    @property
+    def parameters(self) -> dict[str, float]:
+        """Named parameters."""
+        return self.operating_point.parameters
+
+    @property
+    def outputs(self) -> dict[str, float]:
+        """Named outputs."""
+        return self.operating_point.outputs
+
+    @property
+    def state_derivatives(self) -> dict[str, float]:
+        """Named state derivatives."""
+        return self.operating_point.state_derivatives
+
+    def __bool__(self) -> bool:  # pragma: no cover - explicit is better; documented for completeness
+        return bool(self.success)
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready representation (the CLI's ``--json`` object minus ``units``)."""
+
+        def clean(d: Mapping[str, float]) -> dict[str, float | None]:
+            return {k: (float(v) if math.isfinite(v) else None) for k, v in d.items()}
+
+        return {
+            "model": self.model_name,
+            "condition": self.condition,
+            "arguments": {k: (v if isinstance(v, str) else float(v)) for k, v in self.arguments.items()},
+            "success": bool(self.success),
+            "states": clean(self.states),
+            "inputs": clean(self.inputs),
+            "outputs": clean(self.outputs),
+            "parameters": clean(self.parameters),
+            "state_derivatives": clean(self.state_derivatives),
+            "residual": float(self.residual) if math.isfinite(self.residual) else None,
+            "iterations": int(self.iterations),
+            "wall_time": float(self.wall_time),
+            "message": self.message,
+            "diagnostics": self.diagnostics.as_dict(),
+        }
