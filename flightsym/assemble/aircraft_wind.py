@@ -22,7 +22,7 @@ Conventions
   ``(L, M, N)`` are about the centre of mass.  Gravity is added here.
 * Units: any consistent set (the bundled aircraft use ft, slug, lbf, s); angles in radians.
 
-The force equations in wind-axes variables (Stevens & Lewis eq. 2.5-19 family) are obtained from the
+The force equations in wind-axes variables (Stevens, Lewis & Johnson section 2.5) are obtained from the
 body-axis translational equation (reference chapter eqs. 2.3-2.4) by differentiating ``v_b(VT, alpha, beta)``:
 
 ``VT' = (U U' + V V' + W W') / VT``, ``alpha' = (U W' - W U') / (U^2 + W^2)``,
@@ -156,8 +156,9 @@ def wind_angle_rates(v_b: Any, vdot_b: Any) -> Any:
     return B.vector([VTd, alphad, betad])
 
 
-def force_equations(F_b: Any, m: Any, g: Any, VT: Any, alpha: Any, beta: Any, phi: Any, theta: Any,
-                    omega_b: Any) -> Any:
+def force_equations(
+    F_b: Any, m: Any, g: Any, VT: Any, alpha: Any, beta: Any, phi: Any, theta: Any, omega_b: Any
+) -> Any:
     """Translational equations in wind-axes variables on a flat, non-rotating Earth.
 
     ``v_b' = F_b / m + g_b - omega_b x v_b`` (eqs. 2.3-2.4 with uniform gravity), converted to
@@ -279,8 +280,23 @@ def declare_states(b: ModelBuilder, *, units: str = "US") -> WindAxesStates:
     east = b.state("east", lab["length"], "position east of the origin (flat Earth)")
     altitude = b.state("altitude", lab["length"], "altitude above the reference level, positive up")
     C = rotations.dcm_from_euler("321", ca.vertcat(psi, theta, phi))
-    return WindAxesStates(VT, alpha, beta, phi, theta, psi, P, Q, R, north, east, altitude,
-                          body_velocity(VT, alpha, beta), ca.vertcat(P, Q, R), C)
+    return WindAxesStates(
+        VT,
+        alpha,
+        beta,
+        phi,
+        theta,
+        psi,
+        P,
+        Q,
+        R,
+        north,
+        east,
+        altitude,
+        body_velocity(VT, alpha, beta),
+        ca.vertcat(P, Q, R),
+        C,
+    )
 
 
 def set_equations(
@@ -340,10 +356,18 @@ def set_equations(
     psid, thetad, phid = B.components(kinematics.euler_rates("321", angles, s.omega_b), 3)
     nav = navigation_rates(s.C, s.v_b)
     rhs = {
-        "VT": wind[0], "alpha": wind[1], "beta": wind[2],
-        "phi": phid, "theta": thetad, "psi": psid,
-        "P": omega_dot[0], "Q": omega_dot[1], "R": omega_dot[2],
-        "north": nav[0], "east": nav[1], "altitude": nav[2],
+        "VT": wind[0],
+        "alpha": wind[1],
+        "beta": wind[2],
+        "phi": phid,
+        "theta": thetad,
+        "psi": psid,
+        "P": omega_dot[0],
+        "Q": omega_dot[1],
+        "R": omega_dot[2],
+        "north": nav[0],
+        "east": nav[1],
+        "altitude": nav[2],
     }
     for name in STATE_NAMES:
         if implicit:

@@ -13,15 +13,33 @@ from collections.abc import Sequence
 
 from flightsym._version import __version__
 from flightsym.cli import commands
+from flightsym.cli.linearize_commands import register_derivatives, register_linearize, register_modes
+from flightsym.cli.trim_commands import register_sweep, register_trim
 from flightsym.errors import FlightsymError
 
 __all__ = ["main", "build_parser"]
 
 EPILOG = """examples:
   flightsym models
-  flightsym info rigid_body
+  flightsym info f16
+  flightsym trim f16 --condition level --set speed=502 --set altitude=0 --param xcg=0.35 --json
+  flightsym linearize f16 --condition level --set speed=502 --set altitude=0
+  flightsym derivatives navion --condition level --set speed=176 --axes stability
   flightsym demo
 """
+
+
+#: Subcommands in the order ``--help`` lists them.
+SUBCOMMANDS = (
+    commands.register_models,
+    commands.register_info,
+    register_trim,
+    register_sweep,
+    register_linearize,
+    register_derivatives,
+    register_modes,
+    commands.register_demo,
+)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -40,7 +58,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"flightsym {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
-    for register in commands.REGISTRY:
+    for register in SUBCOMMANDS:
         register(sub)
     return parser
 

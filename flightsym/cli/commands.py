@@ -1,11 +1,10 @@
-"""Subcommands of the ``flightsym`` command line (each registers itself in ``REGISTRY``)."""
+"""Shared helpers of the ``flightsym`` command line and the ``models``, ``info`` and ``demo`` subcommands."""
 
 from __future__ import annotations
 
 import argparse
 import json
 import math
-from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -13,18 +12,18 @@ import numpy as np
 from flightsym import library
 from flightsym.cli.format import print_table
 
-__all__ = ["REGISTRY", "BadArguments", "parse_assignments"]
-
-REGISTRY: list[Callable[[Any], None]] = []
+__all__ = [
+    "BadArguments",
+    "parse_assignments",
+    "emit_json",
+    "register_models",
+    "register_info",
+    "register_demo",
+]
 
 
 class BadArguments(ValueError):
     """A command-line argument is malformed (exit status 2)."""
-
-
-def register(fn: Callable[[Any], None]) -> Callable[[Any], None]:
-    REGISTRY.append(fn)
-    return fn
 
 
 def parse_assignments(items: list[str] | None, what: str) -> dict[str, float]:
@@ -60,8 +59,8 @@ def _jsonable(o: Any) -> Any:
     raise TypeError(f"cannot serialise {type(o).__name__}")
 
 
-@register
-def _models(sub: Any) -> None:
+def register_models(sub: Any) -> None:
+    """Add ``flightsym models``."""
     p = sub.add_parser("models", help="list the bundled models", description="List the bundled models.")
     p.add_argument("--json", action="store_true", help="print one JSON object")
 
@@ -76,8 +75,8 @@ def _models(sub: Any) -> None:
     p.set_defaults(handler=run)
 
 
-@register
-def _info(sub: Any) -> None:
+def register_info(sub: Any) -> None:
+    """Add ``flightsym info MODEL``."""
     p = sub.add_parser(
         "info",
         help="signals, units, parameters and sources of a model",
@@ -121,8 +120,8 @@ def _info(sub: Any) -> None:
     p.set_defaults(handler=run)
 
 
-@register
-def _demo(sub: Any) -> None:
+def register_demo(sub: Any) -> None:
+    """Add ``flightsym demo``."""
     p = sub.add_parser(
         "demo",
         help="the main job: a worked example end to end",

@@ -11,7 +11,7 @@ from typing import Any
 
 from flightsym.linearize.derivatives import StabilityDerivatives, stability_derivatives
 from flightsym.linearize.modes import ModalAnalysis, Mode, modal_analysis
-from flightsym.linearize.point import LinearModel, Linearizer, as_operating_point
+from flightsym.linearize.point import Linearizer, LinearModel, as_operating_point
 from flightsym.linearize.select import Partition, partition, rescale, select
 from flightsym.linearize.trajectory import LinearTrajectory, linearize_trajectory, state_transition
 from flightsym.linearize.verify import VerificationReport, verify_linearization
@@ -42,8 +42,9 @@ def _is_trajectory(obj: Any) -> bool:
     return hasattr(obj, "t") and hasattr(obj, "model") and getattr(x, "ndim", 0) == 2
 
 
-def linearize(model: Any, point: Any, *, reduce_quaternions: bool = True, transition: bool = False,
-              **kw: Any) -> LinearModel | LinearTrajectory:
+def linearize(
+    model: Any, point: Any, *, reduce_quaternions: bool = True, transition: bool = False, **kw: Any
+) -> LinearModel | LinearTrajectory:
     """Linearize ``model`` at an operating point or along a trajectory.
 
     Parameters

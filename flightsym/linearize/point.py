@@ -8,8 +8,9 @@ with ``A = ∂f/∂ζ``, ``B = ∂f/∂u``, ``G = ∂f/∂ν`` (disturbance inpu
 ``f0 = f(ζ0, u0, ν0, p, t0)`` (zero at an equilibrium; a non-equilibrium point is allowed and reported).
 For implicit models ``F(dζ/dt, ζ, u, ν, p, t) = 0`` the mass matrix ``E = ∂F/∂(dζ/dt)`` is evaluated at the
 point and the explicit matrices are formed as ``A = −E⁻¹ ∂F/∂ζ``, ``B = −E⁻¹ ∂F/∂u``, ``G = −E⁻¹ ∂F/∂ν``,
-with the partials taken at the point's own state derivative; a singular ``E`` raises
-:class:`~flightsym.errors.LinearizationError` naming the states involved.
+formed exactly through the model core's symbolic
+elimination ``f = −E⁻¹ F(0, ζ, ...)``; ``E`` is evaluated too, and a (numerically) singular ``E`` raises
+:class:`~flightsym.errors.LinearizationError` naming the states and equations involved.
 
 Every Jacobian is an exact CasADi SX Jacobian, compiled once per model in a :class:`Linearizer` (reuse it:
 ``lin = Linearizer(model); lin(point)``).  Entries outside the symbolic sparsity pattern are exact zeros.
@@ -118,9 +119,12 @@ class LinearModel:
             if arr.shape != shape:
                 raise ShapeError(f"linear model matrix {name}: expected shape {shape}, got {arr.shape}")
             object.__setattr__(self, name, _frozen(arr))
-        for names, units, what in ((self.states, self.state_units, "state"), (self.inputs, self.input_units, "input"),
-                                   (self.disturbances, self.disturbance_units, "disturbance"),
-                                   (self.outputs, self.output_units, "output")):
+        for names, units, what in (
+            (self.states, self.state_units, "state"),
+            (self.inputs, self.input_units, "input"),
+            (self.disturbances, self.disturbance_units, "disturbance"),
+            (self.outputs, self.output_units, "output"),
+        ):
             if len(names) != len(units):
                 raise ShapeError(f"{len(names)} {what} names but {len(units)} units")
             if len(set(names)) != len(names):
@@ -141,6 +145,16 @@ class LinearModel:
                 arr = np.array(v)
                 arr.setflags(write=False)
                 object.__setattr__(self, name, arr)
+
+    @classmethod
+    def _trusted(cls, **fields: Any) -> LinearModel:
+        """Construct without re-validating (for the linearizer's fast path, whose shapes are known)."""
+        obj = object.__new__(cls)
+        for name, value in fields.items():
+            if isinstance(value, np.ndarray):
+                value.setflags(write=False)
+            object.__setattr__(obj, name, value)
+        return obj
 
     # -- introspection ------------------------------------------------------------------------------
     @property
@@ -166,8 +180,12 @@ class LinearModel:
     def units(self) -> dict[str, str]:
         """``{name: unit}`` of every state, input, disturbance and output."""
         out: dict[str, str] = {}
-        for names, units in ((self.outputs, self.output_units), (self.disturbances, self.disturbance_units),
-                             (self.inputs, self.input_units), (self.states, self.state_units)):
+        for names, units in (
+            (self.outputs, self.output_units),
+            (self.disturbances, self.disturbance_units),
+            (self.inputs, self.input_units),
+            (self.states, self.state_units),
+        ):
             out.update(zip(names, units, strict=True))
         return out
 
@@ -200,12 +218,21 @@ class LinearModel:
             inputs += list(self.disturbances)
         ny = len(self.outputs)
         C = self.C if ny else np.zeros((0, self.nx))
-        return control.ss(self.A, B, C, D if ny else np.zeros((0, B.shape[1])), states=list(self.states),
-                          inputs=inputs, outputs=list(self.outputs), name=self.model_name)
+        return control.ss(
+            self.A,
+            B,
+            C,
+            D if ny else np.zeros((0, B.shape[1])),
+            states=list(self.states),
+            inputs=inputs,
+            outputs=list(self.outputs),
+            name=self.model_name,
+        )
 
     @classmethod
-    def from_statespace(cls, sys: Any, *, units: Mapping[str, str] | None = None,
-                        model_name: str | None = None) -> LinearModel:
+    def from_statespace(
+        cls, sys: Any, *, units: Mapping[str, str] | None = None, model_name: str | None = None
+    ) -> LinearModel:
         """A :class:`LinearModel` from a ``control.StateSpace`` (names from its signal names; ``f0 = 0``)."""
         units = dict(units or {})
         states = tuple(sys.state_labels)
@@ -214,29 +241,49 @@ class LinearModel:
         A, B, C, D = (np.asarray(m, dtype=float) for m in (sys.A, sys.B, sys.C, sys.D))
         return cls(
             model_name=model_name or str(getattr(sys, "name", "statespace")),
-            states=states, inputs=inputs, disturbances=(), outputs=outputs,
+            states=states,
+            inputs=inputs,
+            disturbances=(),
+            outputs=outputs,
             state_units=tuple(units.get(n, "1") for n in states),
             input_units=tuple(units.get(n, "1") for n in inputs),
-            disturbance_units=(), output_units=tuple(units.get(n, "1") for n in outputs),
-            A=A, B=B, G=np.zeros((len(states), 0)), C=C.reshape(len(outputs), len(states)),
-            D=D.reshape(len(outputs), len(inputs)), f0=np.zeros(len(states)),
+            disturbance_units=(),
+            output_units=tuple(units.get(n, "1") for n in outputs),
+            A=A,
+            B=B,
+            G=np.zeros((len(states), 0)),
+            C=C.reshape(len(outputs), len(states)),
+            D=D.reshape(len(outputs), len(inputs)),
+            f0=np.zeros(len(states)),
         )
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready representation (names, units, matrices as lists of rows, the operating point)."""
         return {
             "model": self.model_name,
-            "states": list(self.states), "inputs": list(self.inputs), "outputs": list(self.outputs),
+            "states": list(self.states),
+            "inputs": list(self.inputs),
+            "outputs": list(self.outputs),
             "disturbances": list(self.disturbances),
-            "A": self.A.tolist(), "B": self.B.tolist(), "C": self.C.tolist(), "D": self.D.tolist(),
-            "G": self.G.tolist(), "f0": self.f0.tolist(), "is_equilibrium": self.is_equilibrium,
+            "A": self.A.tolist(),
+            "B": self.B.tolist(),
+            "C": self.C.tolist(),
+            "D": self.D.tolist(),
+            "G": self.G.tolist(),
+            "f0": self.f0.tolist(),
+            "is_equilibrium": self.is_equilibrium,
             "units": self.units(),
             "operating_point": self.operating_point.as_dict() if self.operating_point is not None else None,
         }
 
     # -- selection (implemented in flightsym.linearize.select) ----------------------------------------
-    def select(self, states: Sequence[str] | None = None, inputs: Sequence[str] | None = None,
-               outputs: Sequence[str] | None = None, disturbances: Sequence[str] | None = None) -> LinearModel:
+    def select(
+        self,
+        states: Sequence[str] | None = None,
+        inputs: Sequence[str] | None = None,
+        outputs: Sequence[str] | None = None,
+        disturbances: Sequence[str] | None = None,
+    ) -> LinearModel:
         """Subsystem with the named signals in the given order (see :func:`~flightsym.linearize.select.select`)."""
         from flightsym.linearize.select import select
 
@@ -267,7 +314,9 @@ def as_operating_point(model: Model, point: Any) -> OperatingPoint:
     none; none means zero), disturbances (likewise), parameter overrides and ``t``.
     """
     depth = 0
-    while not isinstance(point, (OperatingPoint, Mapping)) and hasattr(point, "operating_point") and depth < 3:
+    while (
+        not isinstance(point, (OperatingPoint, Mapping)) and hasattr(point, "operating_point") and depth < 3
+    ):
         point = point.operating_point
         depth += 1
     if isinstance(point, OperatingPoint):
@@ -275,7 +324,11 @@ def as_operating_point(model: Model, point: Any) -> OperatingPoint:
             raise SpecificationError(
                 f"the operating point belongs to model {point.model_name!r}, not {model.name!r}"
             )
-        if point.x.shape != (model.nx,) or point.u.shape != (model.nu,) or point.p.shape != (len(model.parameters),):
+        if (
+            point.x.shape != (model.nx,)
+            or point.u.shape != (model.nu,)
+            or point.p.shape != (len(model.parameters),)
+        ):
             raise ShapeError(f"the operating point does not match the signals of model {model.name!r}")
         return point
     if not isinstance(point, Mapping):
@@ -287,9 +340,14 @@ def as_operating_point(model: Model, point: Any) -> OperatingPoint:
         unknown = [k for k in point if k not in _POINT_KEYS]
         if unknown:
             raise UnknownSignalError(str(unknown[0]), "operating-point key", _POINT_KEYS)
-        return OperatingPoint.from_model(model, point["states"], point.get("inputs") or None,
-                                         point.get("disturbances") or None, point.get("parameters") or None,
-                                         float(point.get("t", 0.0)))
+        return OperatingPoint.from_model(
+            model,
+            point["states"],
+            point.get("inputs") or None,
+            point.get("disturbances") or None,
+            point.get("parameters") or None,
+            float(point.get("t", 0.0)),
+        )
     groups: dict[str, dict[str, float]] = {"states": {}, "inputs": {}, "disturbances": {}, "parameters": {}}
     t = 0.0
     for key, value in point.items():
@@ -301,10 +359,18 @@ def as_operating_point(model: Model, point: Any) -> OperatingPoint:
                 groups[kind][key] = value
                 break
         else:
-            known = model.states.names + model.inputs.names + model.disturbances.names + model.parameters.names
+            known = (
+                model.states.names + model.inputs.names + model.disturbances.names + model.parameters.names
+            )
             raise UnknownSignalError(str(key), "signal", known + ("t",))
-    return OperatingPoint.from_model(model, groups["states"], groups["inputs"] or None,
-                                     groups["disturbances"] or None, groups["parameters"] or None, t)
+    return OperatingPoint.from_model(
+        model,
+        groups["states"],
+        groups["inputs"] or None,
+        groups["disturbances"] or None,
+        groups["parameters"] or None,
+        t,
+    )
 
 
 # ---------------------------------------------------------------------------------------------------
@@ -329,11 +395,11 @@ def _unpack(buf: np.ndarray, layout: list[tuple[int, int, int]]) -> list[np.ndar
     """Split a packed column (or ``(L, N)`` batch) into matrices (column-major vec, as CasADi)."""
     out = []
     for off, r, c in layout:
-        seg = buf[off:off + r * c]
+        seg = buf[off : off + r * c]
         if buf.ndim == 1:
             out.append(seg.reshape(c, r).T)
         else:
-            out.append(np.moveaxis(seg.reshape(c, r, -1), -1, 0).transpose(0, 2, 1))
+            out.append(np.moveaxis(seg.reshape(c, r, buf.shape[1]), -1, 0).transpose(0, 2, 1))
     return out
 
 
@@ -363,16 +429,16 @@ class Linearizer:
         self.G_structure = _structure(ca.jacobian(S.f, S.nu))
         hC, hD = ca.jacobian(S.h, S.x), ca.jacobian(S.h, S.u)
         args = [S.x, S.u, S.nu, S.p, S.t]
-        if model.implicit:
-            Fx, Fu, Fnu = ca.jacobian(S.F, S.x), ca.jacobian(S.F, S.u), ca.jacobian(S.F, S.nu)
-            packed, self._layout = _pack([S.F, S.E, Fx, Fu, Fnu, S.h, hC, hD])
-            self.function = ca.Function(f"{model.name}_linearization_implicit", [S.xdot] + args, [packed],
-                                        ["xdot", "x", "u", "nu", "p", "t"], ["J"])
-        else:
-            A, B, G = ca.jacobian(S.f, S.x), ca.jacobian(S.f, S.u), ca.jacobian(S.f, S.nu)
-            packed, self._layout = _pack([S.f, A, B, G, S.h, hC, hD])
-            self.function = ca.Function(f"{model.name}_linearization", args, [packed],
-                                        ["x", "u", "nu", "p", "t"], ["J"])
+        # For implicit models S.f = -E⁻¹ F(0, ζ, ...) is the model core's symbolic elimination, so its exact
+        # Jacobians equal -E⁻¹ ∂F/∂ζ, -E⁻¹ ∂F/∂u, -E⁻¹ ∂F/∂ν at the point; E is returned as well so that a
+        # numerically singular E is detected (and reported by name) instead of producing inf/NaN.
+        A, B, G = ca.jacobian(S.f, S.x), ca.jacobian(S.f, S.u), ca.jacobian(S.f, S.nu)
+        mats = [S.f, A, B, G, S.h, hC, hD] + ([S.E] if model.implicit else [])
+        packed, self._layout = _pack(mats)
+        self.function = ca.Function(
+            f"{model.name}_linearization", args, [packed], ["x", "u", "nu", "p", "t"], ["J"]
+        )
+        self._keys = ("f0", "A", "B", "G", "h", "C", "D") + (("E",) if model.implicit else ())
         self._size = int(packed.shape[0])
         self._lock = threading.Lock()
         self._buffer, self._trigger = self.function.buffer()
@@ -382,13 +448,29 @@ class Linearizer:
         # Quaternion bookkeeping
         self._q_idx = [model.states.indices(q) for q in model.quaternions] if self.reduce_quaternions else []
         self.states = self._reduced_names()
+        self._eye = np.eye(model.nx)
+        self._eye.setflags(write=False)
+        self._static = dict(
+            states=self.states,
+            inputs=model.inputs.names,
+            disturbances=model.disturbances.names,
+            outputs=model.outputs.names,
+            state_units=self._state_units(),
+            input_units=tuple(model.inputs.units.values()),
+            disturbance_units=tuple(model.disturbances.units.values()),
+            output_units=tuple(model.outputs.units.values()),
+            model_states=model.states.names,
+            roles=dict(model.metadata.get("roles", {}) or {}),
+        )
 
     # -- names --------------------------------------------------------------------------------------
     def _reduced_names(self) -> tuple[str, ...]:
         m = self.model
         if not self._q_idx:
             return m.states.names
-        replaced = {idx[0]: names for idx, names in zip(self._q_idx, reduced_state_names(m.quaternions), strict=True)}
+        replaced = {
+            idx[0]: names for idx, names in zip(self._q_idx, reduced_state_names(m.quaternions), strict=True)
+        }
         dropped = {i for idx in self._q_idx for i in idx[1:]}
         out: list[str] = []
         for i, n in enumerate(m.states.names):
@@ -421,8 +503,8 @@ class Linearizer:
             if i in q_first:
                 idx = q_first[i]
                 q = x[..., idx]
-                T[..., idx, col:col + 3] = attitude_error_basis(q)
-                P[..., col:col + 3, idx] = attitude_error_projection(q)
+                T[..., idx, col : col + 3] = attitude_error_basis(q)
+                P[..., col : col + 3, idx] = attitude_error_projection(q)
                 col += 3
             elif i not in in_quat:
                 T[..., i, col] = 1.0
@@ -449,48 +531,34 @@ class Linearizer:
                 col += 1
         for first, idx in q_first.items():
             c = col_of[first]
-            Td[..., idx, c:c + 3] = attitude_error_basis(xdot[..., idx])
+            Td[..., idx, c : c + 3] = attitude_error_basis(xdot[..., idx])
         return Td
 
     # -- evaluation ---------------------------------------------------------------------------------
-    def matrices(self, x: np.ndarray, u: np.ndarray, nu: np.ndarray, p: np.ndarray,
-                 t: float = 0.0) -> dict[str, np.ndarray]:
+    def matrices(
+        self, x: np.ndarray, u: np.ndarray, nu: np.ndarray, p: np.ndarray, t: float = 0.0
+    ) -> dict[str, np.ndarray]:
         """Raw matrices in the model's own coordinates: ``f0, A, B, G, h, C, D`` (+ ``E``, implicit models).
 
         Arguments are float arrays in declared order (not validated: this is the fast path).
         """
         args = [np.ascontiguousarray(a, dtype=float) for a in (x, u, nu, p)] + [np.array([float(t)])]
-        if not self.model.implicit:
-            with self._lock:
-                for i, a in enumerate(args):
-                    self._buffer.set_arg(i, memoryview(a))
-                self._trigger()
-                f, A, B, G, h, C, D = _unpack(self._out.copy(), self._layout)
-            return {"f0": f.ravel(), "A": A, "B": B, "G": G, "h": h.ravel(), "C": C, "D": D}
-        nx = self.model.nx
         with self._lock:
-            xd = np.zeros(nx)
-            self._buffer.set_arg(0, memoryview(xd))
             for i, a in enumerate(args):
-                self._buffer.set_arg(i + 1, memoryview(a))
+                self._buffer.set_arg(i, memoryview(a))
             self._trigger()
-            F0, E, _, _, _, h, C, D = _unpack(self._out.copy(), self._layout)
-            E = E.copy()
-            xdot0 = self._solve_E(E, -F0.ravel(), x)
-            self._buffer.set_arg(0, memoryview(xdot0))
-            self._trigger()
-            _, _, Fx, Fu, Fnu, _, _, _ = _unpack(self._out.copy(), self._layout)
-        sol = np.linalg.solve(E, np.hstack([Fx, Fu, Fnu]))
-        A = np.where(self.A_structure, -sol[:, :nx], 0.0)
-        B = np.where(self.B_structure, -sol[:, nx:nx + self.model.nu], 0.0)
-        G = np.where(self.G_structure, -sol[:, nx + self.model.nu:], 0.0)
-        return {"f0": xdot0, "A": A, "B": B, "G": G, "h": h.ravel(), "C": C, "D": D, "E": E}
+            mats = _unpack(self._out.copy(), self._layout)
+        out = dict(zip(self._keys, mats, strict=True))
+        out["f0"] = out["f0"].ravel()
+        out["h"] = out["h"].ravel()
+        if self.model.implicit:
+            self._check_E(out["E"], x)
+        return out
 
-    def _solve_E(self, E: np.ndarray, rhs: np.ndarray, x: np.ndarray) -> np.ndarray:
-        s = np.linalg.svd(E, compute_uv=False)
-        if s.size and (not np.all(np.isfinite(E)) or s[-1] <= SINGULAR_E_RTOL * max(s[0], 1e-300)):
+    def _check_E(self, E: np.ndarray, x: np.ndarray) -> None:
+        s = np.linalg.svd(E, compute_uv=False) if np.all(np.isfinite(E)) else np.array([1.0, 0.0])
+        if s.size and s[-1] <= SINGULAR_E_RTOL * max(s[0], 1e-300):
             raise self._singular_error(E, x)
-        return np.linalg.solve(E, rhs)
 
     def _singular_error(self, E: np.ndarray, x: np.ndarray) -> LinearizationError:
         names = self.model.states.names
@@ -520,8 +588,9 @@ class Linearizer:
             self._maps[n] = self.function.map(n, "thread", max(1, min(os.cpu_count() or 1, 8)))
         return self._maps[n]
 
-    def batch(self, xs: np.ndarray, us: np.ndarray, nus: np.ndarray, p: np.ndarray,
-              ts: np.ndarray) -> dict[str, np.ndarray]:
+    def batch(
+        self, xs: np.ndarray, us: np.ndarray, nus: np.ndarray, p: np.ndarray, ts: np.ndarray
+    ) -> dict[str, np.ndarray]:
         """Raw matrices at ``N`` points (arrays ``(N, n)``; ``p`` one set ``(np,)``); results ``(N, ...)``.
 
         For implicit models a singular ``E`` at any point raises :class:`LinearizationError` naming the
@@ -530,28 +599,29 @@ class Linearizer:
         xs = np.asarray(xs, dtype=float)
         N = xs.shape[0]
         fn = self.mapped(N)
-        cols = [np.ascontiguousarray(np.asarray(a, dtype=float).reshape(N, -1).T) for a in (xs, us, nus)]
-        pcol = np.ascontiguousarray(np.broadcast_to(np.asarray(p, dtype=float).reshape(-1, 1), (len(p), N)))
-        tcol = np.asarray(ts, dtype=float).reshape(1, N)
-        if not self.model.implicit:
-            out = np.asarray(fn(*cols, pcol, tcol), dtype=float).reshape(self._size, N)
-            f, A, B, G, h, C, D = _unpack(out, self._layout)
-            return {"f0": f[..., 0], "A": A, "B": B, "G": G, "h": h[..., 0], "C": C, "D": D}
-        nx, nu = self.model.nx, self.model.nu
-        out = np.asarray(fn(np.zeros((nx, N)), *cols, pcol, tcol), dtype=float).reshape(self._size, N)
-        F0, E, _, _, _, h, C, D = _unpack(out, self._layout)
-        s = np.linalg.svd(E, compute_uv=False)
-        bad = np.flatnonzero(~np.all(np.isfinite(E), axis=(1, 2)) | (s[:, -1] <= SINGULAR_E_RTOL * s[:, 0]))
-        if bad.size:
-            err = self._singular_error(E[bad[0]], xs[bad[0]])
-            raise LinearizationError(f"at sample {int(bad[0])} (of {bad.size} singular): {err}")
-        xdot0 = np.linalg.solve(E, -F0)[..., 0]
-        out = np.asarray(fn(np.ascontiguousarray(xdot0.T), *cols, pcol, tcol), dtype=float).reshape(self._size, N)
-        _, _, Fx, Fu, Fnu, _, _, _ = _unpack(out, self._layout)
-        sol = np.linalg.solve(E, np.concatenate([Fx, Fu, Fnu], axis=2))
-        return {"f0": xdot0, "A": np.where(self.A_structure, -sol[..., :nx], 0.0),
-                "B": np.where(self.B_structure, -sol[..., nx:nx + nu], 0.0),
-                "G": np.where(self.G_structure, -sol[..., nx + nu:], 0.0), "h": h[..., 0], "C": C, "D": D, "E": E}
+        # CasADi matrices are column-major: an (n, N) argument is the C-ordered (N, n) array, so the
+        # mapped function reads and writes numpy memory directly through a buffer (no DM conversion).
+        args = [np.ascontiguousarray(np.asarray(a, dtype=float).reshape(N, -1)) for a in (xs, us, nus)]
+        args.append(np.ascontiguousarray(np.broadcast_to(np.asarray(p, dtype=float), (N, len(p)))))
+        args.append(np.ascontiguousarray(np.asarray(ts, dtype=float).reshape(N, 1)))
+        res_arr = np.empty((N, self._size))
+        buf, trigger = fn.buffer()
+        for i, a in enumerate(args):
+            buf.set_arg(i, memoryview(a))
+        buf.set_res(0, memoryview(res_arr))
+        trigger()
+        out = res_arr.T
+        res = dict(zip(self._keys, _unpack(out, self._layout), strict=True))
+        res["f0"], res["h"] = res["f0"][..., 0], res["h"][..., 0]
+        if self.model.implicit:
+            E = res["E"]
+            finite = np.all(np.isfinite(E), axis=(1, 2))
+            s = np.linalg.svd(np.where(finite[:, None, None], E, 0.0), compute_uv=False)
+            bad = np.flatnonzero(~finite | (s[:, -1] <= SINGULAR_E_RTOL * s[:, 0]))
+            if bad.size:
+                err = self._singular_error(E[bad[0]], xs[bad[0]])
+                raise LinearizationError(f"at sample {int(bad[0])} (of {bad.size} singular): {err}")
+        return res
 
     def __call__(self, point: Any) -> LinearModel:
         """The :class:`LinearModel` at ``point`` (see :func:`as_operating_point`)."""
@@ -563,21 +633,35 @@ class Linearizer:
         m = self.model
         A, B, G, C, D, f0 = raw["A"], raw["B"], raw["G"], raw["C"], raw["D"], raw["f0"]
         As, Bs = self.A_structure, self.B_structure
-        T = P = None
         if self._q_idx:
             T, P = self.reduction(op.x)
             A, B, G, C, f0 = P @ A @ T, P @ B, P @ G, C @ T, P @ f0
-            Tn, Pn = np.abs(T) > 0, np.abs(P) > 0
-            As = (Pn.astype(int) @ As.astype(int) @ Tn.astype(int)) > 0
-            Bs = (Pn.astype(int) @ Bs.astype(int)) > 0
+            As, Bs = self._reduced_structure
             A = np.where(As, A, 0.0)
-        return LinearModel(
-            model_name=m.name, states=self.states, inputs=m.inputs.names, disturbances=m.disturbances.names,
-            outputs=m.outputs.names, state_units=self._state_units(), input_units=tuple(m.inputs.units.values()),
-            disturbance_units=tuple(m.disturbances.units.values()), output_units=tuple(m.outputs.units.values()),
-            A=A, B=B, G=G, C=C, D=D, f0=f0, E=raw.get("E"), operating_point=op, A_structure=As, B_structure=Bs,
-            T=T, P=P, model_states=m.states.names, roles=dict(m.metadata.get("roles", {}) or {}),
+        else:
+            T = P = self._eye
+        return LinearModel._trusted(
+            model_name=m.name,
+            A=A,
+            B=B,
+            G=G,
+            C=C,
+            D=D,
+            f0=f0,
+            E=raw.get("E"),
+            operating_point=op,
+            A_structure=As,
+            B_structure=Bs,
+            T=T,
+            P=P,
+            **self._static,
         )
+
+    @property
+    def _reduced_structure(self) -> tuple[np.ndarray, np.ndarray]:
+        T, P = self.reduction(np.full(self.model.nx, 0.5))  # generic point: structural pattern of T, P
+        Tn, Pn = (np.abs(T) > 0).astype(int), (np.abs(P) > 0).astype(int)
+        return (Pn @ self.A_structure.astype(int) @ Tn) > 0, (Pn @ self.B_structure.astype(int)) > 0
 
 
 def linearize_point(model: Model | Linearizer, point: Any, *, reduce_quaternions: bool = True) -> LinearModel:

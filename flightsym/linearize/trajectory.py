@@ -112,13 +112,25 @@ def _nominal(traj: Any) -> tuple[Any, np.ndarray, np.ndarray, np.ndarray, np.nda
         model, t, x, u, nu, p = traj.model, traj.t, traj.x, traj.u, traj.nu, traj.p
     except AttributeError as exc:
         raise SpecificationError(f"not a trajectory ({exc}); give a flightsym Trajectory") from None
-    return model, np.asarray(t, float), np.asarray(x, float), np.asarray(u, float), np.asarray(nu, float), \
-        np.asarray(p, float)
+    return (
+        model,
+        np.asarray(t, float),
+        np.asarray(x, float),
+        np.asarray(u, float),
+        np.asarray(nu, float),
+        np.asarray(p, float),
+    )
 
 
-def linearize_trajectory(model_or_linearizer: Any, trajectory: Any, *, transition: bool = False,
-                         reduce_quaternions: bool = True, rtol: float = 1e-10,
-                         atol: float = 1e-12) -> LinearTrajectory:
+def linearize_trajectory(
+    model_or_linearizer: Any,
+    trajectory: Any,
+    *,
+    transition: bool = False,
+    reduce_quaternions: bool = True,
+    rtol: float = 1e-10,
+    atol: float = 1e-12,
+) -> LinearTrajectory:
     """A(t), B(t), G(t), C(t), D(t) at every sample of ``trajectory`` (and Φ(t, t0) if ``transition``).
 
     Parameters
@@ -131,12 +143,17 @@ def linearize_trajectory(model_or_linearizer: Any, trajectory: Any, *, transitio
     rtol, atol : float
         CVODES tolerances of the variational integration.
     """
-    lin = model_or_linearizer if isinstance(model_or_linearizer, Linearizer) else \
-        Linearizer(model_or_linearizer, reduce_quaternions=reduce_quaternions)
+    lin = (
+        model_or_linearizer
+        if isinstance(model_or_linearizer, Linearizer)
+        else Linearizer(model_or_linearizer, reduce_quaternions=reduce_quaternions)
+    )
     m = lin.model
     tmodel, ts, xs, us, nus, p = _nominal(trajectory)
     if getattr(tmodel, "name", None) != m.name or xs.shape[1] != m.nx:
-        raise SpecificationError(f"the trajectory belongs to model {getattr(tmodel, 'name', '?')!r}, not {m.name!r}")
+        raise SpecificationError(
+            f"the trajectory belongs to model {getattr(tmodel, 'name', '?')!r}, not {m.name!r}"
+        )
     if len(ts) < 2:
         raise SpecificationError("a trajectory needs at least two samples")
     raw = lin.batch(xs, us, nus, p, ts)
@@ -149,17 +166,32 @@ def linearize_trajectory(model_or_linearizer: Any, trajectory: Any, *, transitio
     Phi = state_transition(lin, trajectory, rtol=rtol, atol=atol) if transition else None
     units = m.states.units
     return LinearTrajectory(
-        model_name=m.name, t=ts, A=A, B=B, G=G, C=C, D=D, x_nominal=xs, u_nominal=us, xdot_nominal=xdot,
-        states=lin.states, inputs=m.inputs.names, disturbances=m.disturbances.names, outputs=m.outputs.names,
-        state_units=tuple(units.get(n, "rad") for n in lin.states), input_units=tuple(m.inputs.units.values()),
-        output_units=tuple(m.outputs.units.values()), transition=Phi,
+        model_name=m.name,
+        t=ts,
+        A=A,
+        B=B,
+        G=G,
+        C=C,
+        D=D,
+        x_nominal=xs,
+        u_nominal=us,
+        xdot_nominal=xdot,
+        states=lin.states,
+        inputs=m.inputs.names,
+        disturbances=m.disturbances.names,
+        outputs=m.outputs.names,
+        state_units=tuple(units.get(n, "rad") for n in lin.states),
+        input_units=tuple(m.inputs.units.values()),
+        output_units=tuple(m.outputs.units.values()),
+        transition=Phi,
     )
 
 
 def _sym_basis(q: ca.SX) -> ca.SX:
     q1, q2, q3, q4 = q[0], q[1], q[2], q[3]
-    return 0.5 * ca.vertcat(ca.horzcat(q4, -q3, q2), ca.horzcat(q3, q4, -q1), ca.horzcat(-q2, q1, q4),
-                            ca.horzcat(-q1, -q2, -q3))
+    return 0.5 * ca.vertcat(
+        ca.horzcat(q4, -q3, q2), ca.horzcat(q3, q4, -q1), ca.horzcat(-q2, q1, q4), ca.horzcat(-q1, -q2, -q3)
+    )
 
 
 def _symbolic_reduced_A(lin: Linearizer) -> ca.SX:
@@ -195,7 +227,9 @@ def _symbolic_reduced_A(lin: Linearizer) -> ca.SX:
     return ca.mtimes([P, A, T]) - ca.mtimes(P, Td)
 
 
-def state_transition(lin: Linearizer, trajectory: Any, *, rtol: float = 1e-10, atol: float = 1e-12) -> np.ndarray:
+def state_transition(
+    lin: Linearizer, trajectory: Any, *, rtol: float = 1e-10, atol: float = 1e-12
+) -> np.ndarray:
     """``Φ(t_k, t_0)`` at every sample, from the variational equations integrated with the nominal (CVODES).
 
     The nominal is re-integrated from its first sample with the trajectory's inputs (linear in time between
@@ -227,11 +261,19 @@ def state_transition(lin: Linearizer, trajectory: Any, *, rtol: float = 1e-10, a
     rhs = ca.substitute([rhs_x, ca.vec(rhs_phi)], sub_from, sub_to)
     dae = {"x": ca.vertcat(S.x, ca.vec(Phi)), "p": S.p, "t": tau, "ode": ca.vertcat(*rhs)}
     try:
-        integ = ca.integrator("variational", "cvodes", dae, 0.0, list(ts[1:] - ts[0]),
-                              {"abstol": atol, "reltol": rtol, "max_num_steps": 500000})
+        integ = ca.integrator(
+            "variational",
+            "cvodes",
+            dae,
+            0.0,
+            list(ts[1:] - ts[0]),
+            {"abstol": atol, "reltol": rtol, "max_num_steps": 500000},
+        )
         res = integ(x0=np.concatenate([xs[0], np.eye(n).ravel(order="F")]), p=p)
     except RuntimeError as exc:
-        raise SimulationError(f"{m.name}: variational integration failed: {str(exc).splitlines()[-1]}") from None
-    out = np.asarray(res["xf"], dtype=float)[m.nx:, :]
+        raise SimulationError(
+            f"{m.name}: variational integration failed: {str(exc).splitlines()[-1]}"
+        ) from None
+    out = np.asarray(res["xf"], dtype=float)[m.nx :, :]
     Phis = out.T.reshape(len(ts) - 1, n, n).transpose(0, 2, 1)
     return np.concatenate([np.eye(n)[None], Phis], axis=0)

@@ -49,7 +49,7 @@ import numpy as np
 from flightsym import _backend as B
 from flightsym.errors import OutOfRangeError, SingularityError, SpecificationError
 from flightsym.orbits import _checks as chk
-from flightsym.orbits.conics import perifocal_position, perifocal_velocity
+from flightsym.orbits.conics import H_TOL, perifocal_position, perifocal_velocity
 from flightsym.rotations import C1, C3
 
 __all__ = [
@@ -265,7 +265,8 @@ def elements_from_state(r: Any, v: Any, mu: Any, *, tol: float = SINGULAR_TOL) -
     Raises
     ------
     SingularityError
-        For a rectilinear state, ``|r x v| <= 1e-12 |r| |v|`` (no orbital plane).
+        For a rectilinear state, ``|r x v| <= H_TOL |r| |v|`` (``H_TOL = 1e-10``, the tolerance of
+        :func:`~flightsym.orbits.conics.classify_orbit`): no orbital plane.
     """
     r = chk.nonzero_vector3("r", chk.numeric("r", r))
     v = chk.vector3("v", chk.numeric("v", v))
@@ -280,7 +281,7 @@ def elements_from_state(r: Any, v: Any, mu: Any, *, tol: float = SINGULAR_TOL) -
     hn = np.linalg.norm(h, axis=-1)
     rn = np.linalg.norm(r, axis=-1)
     vn = np.linalg.norm(v, axis=-1)
-    rect = hn <= 1e-12 * rn * vn
+    rect = hn <= H_TOL * rn * vn
     if np.any(rect):
         where = "" if not shape else f" at batch index {tuple(int(k) for k in np.argwhere(rect)[0])}"
         raise SingularityError(

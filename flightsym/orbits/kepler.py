@@ -108,34 +108,45 @@ def _bracketed_halley(
     """Root of an increasing function ``fun`` with ``f(lo) <= 0 <= f(hi)``, elementwise.
 
     ``fun(x)`` returns ``(f, f', f'', f_scale)`` where ``f_scale`` bounds the magnitude of the terms summed
-    in ``f`` (so ``eps f_scale`` is its rounding noise).  Each step shrinks the bracket with the sign of ``f``;
-    a Halley step that falls outside the bracket (or is not finite) is replaced by the midpoint.  Stops when
-    the step or the bracket is below a few ulps of ``x`` or ``|f|`` is at its rounding-noise level.
+    in ``f`` (so ``eps f_scale`` is its rounding noise).  Each step shrinks the bracket with the sign of ``f``
+    and takes a Halley step (a Newton step where the Halley correction is large), written as
+    ``t / (1 - t f'' / (2 f'))`` with ``t = f / f'`` so that huge ``f`` cannot overflow.  As in the classic
+    safeguarded Newton method, the step is replaced by bisection when it leaves the bracket, is not finite,
+    or is not at least twice as small as the previous step (slow progress, e.g. from far out on an
+    exponential).  A non-finite ``f`` is treated as lying beyond the root.  Stops when the step or the
+    bracket is below a few ulps of ``x`` or ``|f|`` is at its rounding-noise level.
     """
     lo = np.array(lo, dtype=float)
     hi = np.array(hi, dtype=float)
     x = np.clip(np.array(x0, dtype=float), lo, hi)
+    prev_step = np.abs(hi - lo)
     done = np.zeros(x.shape, dtype=bool)
     for _ in range(max_iter):
         with np.errstate(all="ignore"):
             f, d1, d2, f_scale = fun(x)
             lo = np.where(f < 0, x, lo)
-            hi = np.where(f > 0, x, hi)
-            halley = x - f / (d1 - 0.5 * f * d2 / d1)
-        ok = np.isfinite(halley) & (halley >= lo) & (halley <= hi)
-        x_new = np.where(ok, halley, 0.5 * (lo + hi))
+            # a non-finite f (overflow of cosh/sinh far out) lies beyond the root of an increasing function
+            hi = np.where((f > 0) | ~np.isfinite(f), x, hi)
+            t = f / d1
+            c = 0.5 * t * d2 / d1
+            step = np.where(np.abs(c) < 0.5, t / (1.0 - c), t)
+            cand = x - step
+        ok = np.isfinite(cand) & (cand >= lo) & (cand <= hi) & (np.abs(step) <= 0.5 * prev_step)
+        x_new = np.where(ok, cand, 0.5 * (lo + hi))
         tol = 4.0 * _EPS * np.maximum(np.abs(x_new), np.finfo(float).tiny)
-        noise = np.abs(f) <= 4.0 * _EPS * f_scale
-        finished = (f == 0) | noise | (np.abs(x_new - x) <= tol) | (hi - lo <= tol)
+        noise = np.isfinite(f) & (np.abs(f) <= 4.0 * _EPS * f_scale)
+        finished = np.isfinite(f) & ((f == 0) | noise | (np.abs(x_new - x) <= tol) | (hi - lo <= tol))
         # converged points stay frozen; a root hit exactly (f == 0) is kept as is
-        x = np.where(done | (f == 0), x, x_new)
+        keep = done | (f == 0)
+        prev_step = np.where(keep, prev_step, np.abs(x_new - x))
+        x = np.where(keep, x, x_new)
         done = done | finished
         if np.all(done):
             return x
     bad = np.argwhere(~done)
+    where = f" at batch index {tuple(int(k) for k in bad[0])}" if x.ndim else ""
     raise ConvergenceError(
-        f"{what}: no convergence in {max_iter} iterations at {bad.shape[0]} point(s), first at batch index "
-        f"{tuple(int(k) for k in bad[0])}"
+        f"{what}: no convergence in {max_iter} iterations at {bad.shape[0]} point(s){where}"
     )
 
 

@@ -44,11 +44,22 @@ _N_SERIES = 12
 
 
 def stumpff_c(psi: Any) -> np.ndarray:
-    """Stumpff function ``C(psi) = (1 - cos sqrt(psi)) / psi`` (``(cosh sqrt(-psi) - 1)/(-psi)`` for ``psi < 0``).
+    """Stumpff function ``C(psi) = (1 - cos sqrt(psi)) / psi``; ``(cosh sqrt(-psi) - 1)/(-psi)`` for ``psi < 0``.
 
-    ``C(0) = 1/2``; series ``sum_k (-psi)^k / (2k + 2)!`` for ``|psi| < 1``.
+    ``C(0) = 1/2``; series ``sum_k (-psi)^k / (2k + 2)!`` for ``|psi| < 1``, ``2 sin^2(x/2) / psi`` beyond.
     """
-    psi = chk.numeric("psi", psi)
+    return _stumpff_c(chk.numeric("psi", psi))
+
+
+def stumpff_s(psi: Any) -> np.ndarray:
+    """Stumpff function ``S(psi) = (sqrt(psi) - sin sqrt(psi)) / sqrt(psi)^3``; hyperbolic form for ``psi < 0``.
+
+    ``S(0) = 1/6``; series ``sum_k (-psi)^k / (2k + 3)!`` for ``|psi| < 1``.
+    """
+    return _stumpff_s(chk.numeric("psi", psi))
+
+
+def _stumpff_c(psi: np.ndarray) -> np.ndarray:
     series = np.zeros_like(psi)
     for k in range(_N_SERIES, -1, -1):
         series = 1.0 / math.factorial(2 * k + 2) - psi * series
@@ -59,12 +70,7 @@ def stumpff_c(psi: Any) -> np.ndarray:
     return np.where(np.abs(psi) < 1.0, series, np.where(psi > 0, ell, hyp))
 
 
-def stumpff_s(psi: Any) -> np.ndarray:
-    """Stumpff function ``S(psi) = (sqrt(psi) - sin sqrt(psi)) / sqrt(psi)^3`` (hyperbolic form for ``psi < 0``).
-
-    ``S(0) = 1/6``; series ``sum_k (-psi)^k / (2k + 3)!`` for ``|psi| < 1``.
-    """
-    psi = chk.numeric("psi", psi)
+def _stumpff_s(psi: np.ndarray) -> np.ndarray:
     series = np.zeros_like(psi)
     for k in range(_N_SERIES, -1, -1):
         series = 1.0 / math.factorial(2 * k + 3) - psi * series
@@ -76,8 +82,9 @@ def stumpff_s(psi: Any) -> np.ndarray:
 
 
 def _universal(chi, alpha):
-    psi = alpha * chi * chi
-    C, S = stumpff_c(psi), stumpff_s(psi)
+    with np.errstate(all="ignore"):
+        psi = alpha * chi * chi
+    C, S = _stumpff_c(psi), _stumpff_s(psi)
     U0 = 1.0 - psi * C
     U1 = chi * (1.0 - psi * S)
     U2 = chi * chi * C
@@ -85,7 +92,7 @@ def _universal(chi, alpha):
     return U0, U1, U2, U3
 
 
-def propagate(r0: Any, v0: Any, dt: Any, mu: Any, *, max_iter: int = 100) -> tuple[np.ndarray, np.ndarray]:
+def propagate(r0: Any, v0: Any, dt: Any, mu: Any, *, max_iter: int = 200) -> tuple[np.ndarray, np.ndarray]:
     """Two-body state after a time ``dt`` for any conic (universal variables, Lagrange coefficients).
 
     Parameters
@@ -115,7 +122,9 @@ def propagate(r0: Any, v0: Any, dt: Any, mu: Any, *, max_iter: int = 100) -> tup
     Notes
     -----
     A rectilinear trajectory (``r0 x v0 = 0``) is propagated correctly until it reaches the centre, where the
-    two-body model itself is singular.
+    two-body model itself is singular.  The universal-variable formulas are not regularized there: over an
+    interval containing the collision they return the *reflected* motion (the body bounces back out) without
+    raising, so intervals of rectilinear propagation must not include the impact.
     """
     r0 = chk.nonzero_vector3("r0", chk.numeric("r0", r0))
     v0 = chk.vector3("v0", chk.numeric("v0", v0))
@@ -171,12 +180,13 @@ def propagate(r0: Any, v0: Any, dt: Any, mu: Any, *, max_iter: int = 100) -> tup
     hi = np.where(dt == 0, 0.0, np.maximum(prev, b))
     chi = _bracketed_halley(kepler, 0.5 * (lo + hi), lo, hi, what="propagate", max_iter=max_iter)
 
-    U0, U1, U2, U3 = _universal(chi, alpha)
-    r = r0n * U0 + sigma0 * U1 + U2
-    f = 1.0 - U2 / r0n
-    g = (r0n * U1 + sigma0 * U2) / sqmu
-    fdot = -sqmu * U1 / (r * r0n)
-    gdot = 1.0 - U2 / r
+    with np.errstate(all="ignore"):
+        U0, U1, U2, U3 = _universal(chi, alpha)
+        r = r0n * U0 + sigma0 * U1 + U2
+        f = 1.0 - U2 / r0n
+        g = (r0n * U1 + sigma0 * U2) / sqmu
+        fdot = -sqmu * U1 / (r * r0n)
+        gdot = 1.0 - U2 / r
     if not (np.all(np.isfinite(r)) and np.all(r > 0)):
         bad = np.argwhere(~(np.isfinite(r) & (r > 0)))
         raise ConvergenceError(

@@ -192,7 +192,9 @@ def _declare_gimbal(builder: Any, prefix: str, H_r: float, J: float, c: float, K
     theta = builder.state(_name(prefix, "theta"), "rad", "gimbal angle relative to the vehicle")
     theta_dot = builder.state(_name(prefix, "theta_dot"), "rad/s", "gimbal angular rate")
     pH = builder.parameter(_name(prefix, "H"), H_r, "kg*m^2/s", "rotor angular momentum H_r")
-    pJ = builder.parameter(_name(prefix, "J"), J, "kg*m^2", "gimbal + rotor inertia about the gimbal axis", lower=0.0)
+    pJ = builder.parameter(
+        _name(prefix, "J"), J, "kg*m^2", "gimbal + rotor inertia about the gimbal axis", lower=0.0
+    )
     pc = builder.parameter(_name(prefix, "c"), c, "N*m*s/rad", "gimbal viscous damping constant", lower=0.0)
     pK = builder.parameter(_name(prefix, "K"), K_theta, "V/rad", "pick-off (transducer) gain K_theta")
     e = pK * theta
@@ -300,7 +302,9 @@ def two_dof_gyro_angular_velocity(Omega: Any, n: Any, omega_i: Any, omega_o: Any
 def _wheel_inertia(Jxx: Any, Jzz: Any) -> Any:
     Jxx, Jzz = positive(Jxx, "Jxx"), positive(Jzz, "Jzz")
     if not B.is_symbolic(Jxx, Jzz) and np.any(Jzz > 2.0 * Jxx * (1 + 1e-12)):
-        raise SpecificationError(f"axisymmetric wheel needs Jzz <= 2 Jxx (triangle inequality), got {Jxx}, {Jzz}")
+        raise SpecificationError(
+            f"axisymmetric wheel needs Jzz <= 2 Jxx (triangle inequality), got {Jxx}, {Jzz}"
+        )
     return rigidbody.inertia_tensor(Jxx, Jxx, Jzz)
 
 

@@ -57,8 +57,9 @@ def specific_force(a_b: Any, g_b: Any) -> Any:
     return vector3(a_b, "a_b") - vector3(g_b, "g_b")
 
 
-def sensor_triad(x_b: Any, bias: Any = None, scale_factor: Any = None, misalignment: Any = None,
-                 noise: Any = None) -> Any:
+def sensor_triad(
+    x_b: Any, bias: Any = None, scale_factor: Any = None, misalignment: Any = None, noise: Any = None
+) -> Any:
     """Reading of a three-axis sensor: ``(I + diag(s)) (I - S(mu)) x + b + w``.
 
     Parameters
@@ -73,19 +74,30 @@ def sensor_triad(x_b: Any, bias: Any = None, scale_factor: Any = None, misalignm
     noise : vector, optional [unit of x]
         Measurement noise ``w``.
     """
-    y = vector3(x_b, "x_b")
+    # Componentwise, so that numeric error vectors combine with a symbolic quantity and vice versa.
+    y = B.components(vector3(x_b, "x_b"), 3)
     if misalignment is not None:
-        y = y - B.cross(vector3(misalignment, "misalignment"), y)
+        m = B.components(vector3(misalignment, "misalignment"), 3)
+        y = [
+            y[0] - (m[1] * y[2] - m[2] * y[1]),
+            y[1] - (m[2] * y[0] - m[0] * y[2]),
+            y[2] - (m[0] * y[1] - m[1] * y[0]),
+        ]
     if scale_factor is not None:
-        y = y + vector3(scale_factor, "scale_factor") * y
-    if bias is not None:
-        y = y + vector3(bias, "bias")
-    if noise is not None:
-        y = y + vector3(noise, "noise")
+        y = [
+            yi * (1.0 + si)
+            for yi, si in zip(y, B.components(vector3(scale_factor, "scale_factor"), 3), strict=True)
+        ]
+    for extra, name in ((bias, "bias"), (noise, "noise")):
+        if extra is not None:
+            y = [yi + ei for yi, ei in zip(y, B.components(vector3(extra, name), 3), strict=True)]
+    y = B.vector(y)
     return y
 
 
-def add_strapdown_imu(builder: Any, omega_b: Any, specific_force_b: Any, prefix: str = "imu") -> tuple[Any, Any]:
+def add_strapdown_imu(
+    builder: Any, omega_b: Any, specific_force_b: Any, prefix: str = "imu"
+) -> tuple[Any, Any]:
     """Declare strapdown-IMU outputs on a model builder (sensors are the output equation, eq. 2.69).
 
     For the gyro triad (tag ``g``) and the accelerometer triad (tag ``a``) this declares parameters
@@ -114,13 +126,19 @@ def add_strapdown_imu(builder: Any, omega_b: Any, specific_force_b: Any, prefix:
 
     def triad(tag: str, unit: str, what: str) -> tuple[Any, Any, Any, Any]:
         def params(kind: str, u: str, desc: str) -> Any:
-            return B.vector([builder.parameter(f"{prefix}_{kind}{tag}{ax}", 0.0, u, f"{what} {desc}, {ax} axis")
-                             for ax in "xyz"])
+            return B.vector(
+                [
+                    builder.parameter(f"{prefix}_{kind}{tag}{ax}", 0.0, u, f"{what} {desc}, {ax} axis")
+                    for ax in "xyz"
+                ]
+            )
 
         bias = params("b", unit, "bias")
         scale = params("s", "1", "scale-factor error")
         mis = params("m", "rad", "misalignment rotation")
-        w = B.vector([builder.noise(f"{prefix}_w{tag}{ax}", unit, f"{what} noise, {ax} axis") for ax in "xyz"])
+        w = B.vector(
+            [builder.noise(f"{prefix}_w{tag}{ax}", unit, f"{what} noise, {ax} axis") for ax in "xyz"]
+        )
         return bias, scale, mis, w
 
     bg, sg, mg, wg = triad("g", "rad/s", "gyro")
@@ -130,7 +148,9 @@ def add_strapdown_imu(builder: Any, omega_b: Any, specific_force_b: Any, prefix:
     for i, name in enumerate(("p", "q", "r")):
         builder.output(f"{prefix}_{name}", gyro[i], "rad/s", f"strapdown gyro reading, body {'xyz'[i]} axis")
     for i, ax in enumerate("xyz"):
-        builder.output(f"{prefix}_f{ax}", accel[i], "m/s^2", f"strapdown accelerometer specific force, body {ax} axis")
+        builder.output(
+            f"{prefix}_f{ax}", accel[i], "m/s^2", f"strapdown accelerometer specific force, body {ax} axis"
+        )
     return gyro, accel
 
 
@@ -171,8 +191,17 @@ def schuler_platform_acceleration(a: Any, tilt: Any, v: Any, R: Any, g: Any, R_t
     return f / Rt
 
 
-def add_schuler_platform(builder: Any, a: Any, v: Any, s: Any, prefix: str = "plat", *,
-                         R: float = EARTH_RADIUS_M, g: float = G0, R_tuned: float | None = None) -> Any:
+def add_schuler_platform(
+    builder: Any,
+    a: Any,
+    v: Any,
+    s: Any,
+    prefix: str = "plat",
+    *,
+    R: float = EARTH_RADIUS_M,
+    g: float = G0,
+    R_tuned: float | None = None,
+) -> Any:
     """Declare a single-axis Schuler-tuned platform on a model builder.
 
     States ``{prefix}_angle`` [rad] and ``{prefix}_rate`` [rad/s] (inertial platform angle and rate),
@@ -198,8 +227,13 @@ def add_schuler_platform(builder: Any, a: Any, v: Any, s: Any, prefix: str = "pl
     rate = builder.state(f"{prefix}_rate", "rad/s", "platform angular rate, inertial")
     pR = builder.parameter(f"{prefix}_R", R, "m", "radius of the flight path R0 + h", lower=0.0)
     pg = builder.parameter(f"{prefix}_g", g, "m/s^2", "gravitational acceleration", lower=0.0)
-    pRt = builder.parameter(f"{prefix}_R_tuned", R if R_tuned is None else R_tuned, "m",
-                            "pendulum length the platform servo is tuned to", lower=0.0)
+    pRt = builder.parameter(
+        f"{prefix}_R_tuned",
+        R if R_tuned is None else R_tuned,
+        "m",
+        "pendulum length the platform servo is tuned to",
+        lower=0.0,
+    )
     tilt = angle - s / pR
     builder.set_derivative(f"{prefix}_angle", rate)
     builder.set_derivative(f"{prefix}_rate", schuler_platform_acceleration(a, tilt, v, pR, pg, pRt))

@@ -97,8 +97,13 @@ def _resolve(model: Model, builder: ModelBuilder, name: str, role: str) -> ca.SX
         return S.aux[model.auxiliaries.index(name)]
     if name in model.outputs:
         return S.h[model.outputs.index(name)]
-    known = (model.states.names + model.inputs.names + model.parameters.names + model.auxiliaries.names
-             + model.outputs.names)
+    known = (
+        model.states.names
+        + model.inputs.names
+        + model.parameters.names
+        + model.auxiliaries.names
+        + model.outputs.names
+    )
     raise UnknownSignalError(name, f"signal for the IMU {role}", known)
 
 
@@ -120,7 +125,9 @@ def attach_strapdown_imu(
     and outputs of :func:`flightsym.sensors.imu.add_strapdown_imu`.
     """
     if len(rates) != 3 or len(force) != 3:
-        raise ModelDefinitionError(f"attach_strapdown_imu: need 3 rate and 3 force names, got {rates}, {force}")
+        raise ModelDefinitionError(
+            f"attach_strapdown_imu: need 3 rate and 3 force names, got {rates}, {force}"
+        )
     b = ModelBuilder.extend(model, name=name)
     omega = ca.vertcat(*[_resolve(model, b, n, "body rate") for n in rates])
     F = ca.vertcat(*[_resolve(model, b, n, "force") for n in force])

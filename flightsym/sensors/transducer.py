@@ -11,7 +11,8 @@ modelled here as output maps:
   *play* (backlash) operator, whose output ``z`` follows the input only once the input has moved a full
   half-width ``r`` from it, ``z_k = min(max(z_{k-1}, y_k - r), y_k + r)``.  The continuous-time form is the
   rate-independent Duhem-type equation ``dz/dt = dy/dt`` while the input pushes on an edge of the play band
-  and ``0`` inside it (:func:`backlash_rate`), which :func:`add_backlash` declares as a model state.
+  and ``0`` inside it (:func:`backlash_rate`, optionally with a Lipschitz smoothing of the switch), which
+  :func:`add_backlash` declares as a model state.
 
 All maps work on numpy arrays (vectorized) and CasADi expressions (via :mod:`flightsym._backend`).
 """
@@ -109,13 +110,17 @@ def calibrate_transducer(y: Any, e: Any) -> Calibration:
     ys = numeric(y, "y")
     es = numeric(e, "e")
     if ys.ndim != 1 or es.shape != ys.shape:
-        raise ShapeError(f"calibration samples y and e must be 1-D of equal length, got {ys.shape} and {es.shape}")
+        raise ShapeError(
+            f"calibration samples y and e must be 1-D of equal length, got {ys.shape} and {es.shape}"
+        )
     if ys.size < 2 or np.ptp(ys) == 0.0:
         raise SpecificationError("calibration needs at least two distinct values of y")
     A = np.column_stack([ys, np.ones_like(ys)])
     (a, b), *_ = np.linalg.lstsq(A, es, rcond=None)
     resid = es - (a * ys + b)
-    return Calibration(float(a), float(b), float(np.sqrt(np.mean(resid**2))), (float(ys.min()), float(ys.max())))
+    return Calibration(
+        float(a), float(b), float(np.sqrt(np.mean(resid**2))), (float(ys.min()), float(ys.max()))
+    )
 
 
 def in_linear_range(y: Any, y_a: Any, y_b: Any) -> Any:
@@ -204,11 +209,16 @@ def play_operator(y: Any, half_width: float, z0: Any = None) -> np.ndarray:
     return out
 
 
-def backlash_rate(z: Any, y: Any, y_rate: Any, half_width: Any) -> Any:
-    """Rate of the continuous-time play operator (a rate-independent Duhem-type model).
+def backlash_rate(z: Any, y: Any, y_rate: Any, half_width: Any, smoothing: Any = 0.0) -> Any:
+    """Rate of the continuous-time play operator, a rate-independent Duhem-type model.
 
-    ``dz/dt = dy/dt`` when the input pushes on an edge of the band (``dy/dt > 0`` and ``z <= y - r``, or
-    ``dy/dt < 0`` and ``z >= y + r``), else ``0``.  Its solution is the play operator applied to ``y(t)``.
+    Duhem form ``dz/dt = g_up(y, z) max(dy/dt, 0) + g_down(y, z) min(dy/dt, 0)``.  With ``smoothing = 0`` the
+    gains are switches: 1 while the input pushes on an edge of the band (``z <= y - r`` going up,
+    ``z >= y + r`` going down), else 0, and the solution is exactly the play operator applied to ``y(t)``.
+    That right-hand side is discontinuous, which adaptive integrators resolve only by chattering; a
+    ``smoothing`` width ``eps > 0`` ramps each gain linearly from 1 at the edge to 0 at ``eps`` inside the
+    band, ``g_up = clip(1 + (y - r - z)/eps, 0, 1)``.  The right-hand side is then Lipschitz and the output
+    stays within ``eps`` of the exact play operator.
 
     Parameters
     ----------
@@ -217,19 +227,36 @@ def backlash_rate(z: Any, y: Any, y_rate: Any, half_width: Any) -> Any:
     y, y_rate : scalar [unit of y], [unit of y/s]
         Input and its time derivative.
     half_width : scalar >= 0 [unit of y]
+    smoothing : scalar >= 0 [unit of y]
     """
     r = positive(half_width, "half_width", allow_zero=True)
+    eps = positive(smoothing, "smoothing", allow_zero=True)
     z, y, yd = numeric(z, "z"), numeric(y, "y"), numeric(y_rate, "y_rate")
-    up = B.logical_and(yd > 0, z <= y - r)
-    down = B.logical_and(yd < 0, z >= y + r)
-    return B.if_else(B.logical_or(up, down), yd, 0.0 * yd)
+    zero = 0.0 * yd
+    if not B.is_symbolic(eps) and np.all(eps == 0.0):
+        g_up = B.if_else(z <= y - r, 1.0 + zero, zero)
+        g_down = B.if_else(z >= y + r, 1.0 + zero, zero)
+    else:
+        g_up = B.clip(1.0 + (y - r - z) / eps, 0.0, 1.0)
+        g_down = B.clip(1.0 + (z - y - r) / eps, 0.0, 1.0)
+    return g_up * B.fmax(yd, zero) + g_down * B.fmin(yd, zero)
 
 
-def add_backlash(builder: Any, name: str, y: Any, y_rate: Any, half_width: float, unit: str = "1") -> Any:
+def add_backlash(
+    builder: Any,
+    name: str,
+    y: Any,
+    y_rate: Any,
+    half_width: float,
+    unit: str = "1",
+    *,
+    smoothing: float | None = None,
+) -> Any:
     """Declare a backlash-hysteresis sensor on a model builder and return its output symbol.
 
-    Adds state ``{name}_state`` (the hysteretic reading) with the equation of :func:`backlash_rate`,
-    parameter ``{name}_play`` (the half-width, default ``half_width``) and output ``name``.
+    Adds state ``{name}_state`` (the hysteretic reading) with the Duhem-type equation of
+    :func:`backlash_rate`, parameters ``{name}_play`` (the half-width ``half_width``) and ``{name}_eps`` (the
+    smoothing width, default ``half_width / 100``), and output ``name``.
 
     Parameters
     ----------
@@ -238,12 +265,16 @@ def add_backlash(builder: Any, name: str, y: Any, y_rate: Any, half_width: float
         Name of the new output (the state is ``{name}_state``).
     y, y_rate : CasADi expressions
         The measured signal and its time derivative, in the builder's symbols.
-    half_width : float >= 0 [unit]
+    half_width : float > 0 [unit]
     unit : str
+    smoothing : float > 0, optional [unit]
     """
-    positive(half_width, f"{name}_play", allow_zero=True)
+    positive(half_width, f"{name}_play")
+    eps = half_width / 100.0 if smoothing is None else smoothing
+    positive(eps, f"{name}_eps")
     z = builder.state(f"{name}_state", unit, "backlash (play-operator) hysteretic reading")
     r = builder.parameter(f"{name}_play", half_width, unit, "half-width of the backlash band", lower=0.0)
-    builder.set_derivative(f"{name}_state", backlash_rate(z, y, y_rate, r))
+    e = builder.parameter(f"{name}_eps", eps, unit, "smoothing width of the Duhem backlash model", lower=0.0)
+    builder.set_derivative(f"{name}_state", backlash_rate(z, y, y_rate, r, e))
     builder.output(name, z, unit, "hysteretic sensor reading (play operator)")
     return z

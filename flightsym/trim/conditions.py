@@ -38,8 +38,17 @@ from flightsym.model import Model
 from flightsym.trim.spec import TrimSpec
 
 __all__ = [
-    "level", "climb", "turn", "pullup", "roll", "spin", "CONDITIONS", "condition_function", "condition_arguments",
-    "make_spec", "resolve_roles",
+    "level",
+    "climb",
+    "turn",
+    "pullup",
+    "roll",
+    "spin",
+    "CONDITIONS",
+    "condition_function",
+    "condition_arguments",
+    "make_spec",
+    "resolve_roles",
 ]
 
 _KINDS = ("states", "inputs", "parameters", "outputs")
@@ -64,8 +73,11 @@ class _Roles:
                 raise SpecificationError(f"role {role!r} must name one signal, got {name!r}")
             kind = next((k for k in _KINDS if name in model.group(k)), None)
             if kind is None:
-                raise UnknownSignalError(name, f"signal of role {role!r} in model {model.name}",
-                                         tuple(n for k in _KINDS for n in model.group(k).names))
+                raise UnknownSignalError(
+                    name,
+                    f"signal of role {role!r} in model {model.name}",
+                    tuple(n for k in _KINDS for n in model.group(k).names),
+                )
             self.map[role] = (kind, name)
 
     def has(self, role: str, *kinds: str) -> bool:
@@ -74,7 +86,11 @@ class _Roles:
     def get(self, role: str, *kinds: str, why: str = "") -> tuple[str, str]:
         if not self.has(role, *kinds):
             what = f" as a {' or '.join(k.rstrip('s') for k in kinds)}" if kinds else ""
-            present = f" (it is the {self.map[role][0].rstrip('s')} {self.map[role][1]!r})" if role in self.map else ""
+            present = (
+                f" (it is the {self.map[role][0].rstrip('s')} {self.map[role][1]!r})"
+                if role in self.map
+                else ""
+            )
             raise SpecificationError(
                 f"condition {self.condition!r} needs role {role!r}{what}{present} in model {self.model.name!r}"
                 f"{' ' + why if why else ''}; declare it in model.metadata['roles'] or pass roles={{{role!r}: ...}}"
@@ -127,8 +143,17 @@ class _Builder:
 
     def spec(self, condition: str, arguments: dict[str, Any], **extra: Any) -> TrimSpec:
         ignore = tuple(dict.fromkeys(n for n in self.ignore if n not in self.derivatives))
-        return TrimSpec(condition=condition, arguments=arguments, fixed=self.fixed, parameters=self.parameters,
-                        outputs=self.outputs, derivatives=self.derivatives, ignore=ignore, guess=self.guess, **extra)
+        return TrimSpec(
+            condition=condition,
+            arguments=arguments,
+            fixed=self.fixed,
+            parameters=self.parameters,
+            outputs=self.outputs,
+            derivatives=self.derivatives,
+            ignore=ignore,
+            guess=self.guess,
+            **extra,
+        )
 
 
 def _number(name: str, value: Any) -> float:
@@ -141,8 +166,16 @@ def _number(name: str, value: Any) -> float:
     return v
 
 
-def _flight(b: _Builder, model: Model, speed: float, altitude: float | None, gamma: float,
-            *, phi: float | None = 0.0, psi_rate: float | None = 0.0) -> None:
+def _flight(
+    b: _Builder,
+    model: Model,
+    speed: float,
+    altitude: float | None,
+    gamma: float,
+    *,
+    phi: float | None = 0.0,
+    psi_rate: float | None = 0.0,
+) -> None:
     """Common part of the aircraft conditions: speed, altitude, flight path, heading and position."""
     speed = _number("speed", speed)
     if speed <= 0:
@@ -174,10 +207,21 @@ def _flight(b: _Builder, model: Model, speed: float, altitude: float | None, gam
             b.derivatives[psi] = psi_rate
     if phi is not None and roles.state("phi") is not None:
         b.fixed[roles.state("phi")] = phi  # type: ignore[index]
+    if roles.has("throttle", "inputs"):
+        # cruise needs little thrust; the mid-range default guess can strand Newton at full throttle
+        name = roles.map["throttle"][1]
+        sig = model.inputs[name]
+        if (
+            name not in dict(model.metadata.get("trim_guess", {}) or {})
+            and math.isfinite(sig.lower)
+            and math.isfinite(sig.upper)
+        ):
+            b.guess[name] = sig.lower + 0.2 * (sig.upper - sig.lower)
 
 
-def level(model: Model, speed: float, altitude: float | None = None, *,
-          roles: Mapping[str, Any] | None = None) -> TrimSpec:
+def level(
+    model: Model, speed: float, altitude: float | None = None, *, roles: Mapping[str, Any] | None = None
+) -> TrimSpec:
     """Straight, wings-level, horizontal flight (γ = 0) at ``speed`` and ``altitude``.
 
     Parameters
@@ -193,8 +237,14 @@ def level(model: Model, speed: float, altitude: float | None = None, *,
     return _climb(model, speed, altitude, 0.0, roles, "level")
 
 
-def climb(model: Model, speed: float, gamma: float, altitude: float | None = None, *,
-          roles: Mapping[str, Any] | None = None) -> TrimSpec:
+def climb(
+    model: Model,
+    speed: float,
+    gamma: float,
+    altitude: float | None = None,
+    *,
+    roles: Mapping[str, Any] | None = None,
+) -> TrimSpec:
     """Steady straight, wings-level climb (``gamma`` > 0) or descent at ``speed``.
 
     With an altitude state the flight path is imposed as ``ḣ = V sin γ``; otherwise through the ``gamma``
@@ -212,23 +262,33 @@ def _climb(model, speed, altitude, gamma, roles, name) -> TrimSpec:
     return b.spec(name, {k: v for k, v in args.items() if v is not None})
 
 
-def turn(model: Model, speed: float, altitude: float | None = None, *, turn_rate: float | None = None,
-         bank: float | None = None, load_factor: float | None = None,
-         roles: Mapping[str, Any] | None = None) -> TrimSpec:
+def turn(
+    model: Model,
+    speed: float,
+    altitude: float | None = None,
+    *,
+    turn_rate: float | None = None,
+    bank: float | None = None,
+    load_factor: float | None = None,
+    roles: Mapping[str, Any] | None = None,
+) -> TrimSpec:
     """Steady, coordinated, level turn given exactly one of ``turn_rate`` (ψ̇), ``bank`` (φ) or ``load_factor``.
 
     Coordination is zero sideslip (role ``beta``) or zero lateral acceleration (role
     ``lateral_acceleration``).  A positive ``turn_rate``/``bank`` is a right turn; ``load_factor`` gives a
     right turn too (guess φ = acos(1/n)).
     """
-    given = {k: v for k, v in (("turn_rate", turn_rate), ("bank", bank), ("load_factor", load_factor))
-             if v is not None}
+    given = {
+        k: v
+        for k, v in (("turn_rate", turn_rate), ("bank", bank), ("load_factor", load_factor))
+        if v is not None
+    }
     if len(given) != 1:
         raise SpecificationError(
             "condition 'turn' needs exactly one of turn_rate, bank or load_factor; "
             f"got {sorted(given) if given else 'none'}"
         )
-    (which, value), = given.items()
+    ((which, value),) = given.items()
     value = _number(which, value)
     r = _Roles(model, roles, "turn")
     b = _Builder(r)
@@ -246,7 +306,9 @@ def turn(model: Model, speed: float, altitude: float | None = None, *, turn_rate
         phi_guess = value
     else:
         if value < 1.0:
-            raise SpecificationError(f"condition argument 'load_factor' must be >= 1 in a level turn, got {value}")
+            raise SpecificationError(
+                f"condition argument 'load_factor' must be >= 1 in a level turn, got {value}"
+            )
         r.get("load_factor", "outputs", why="to impose the load factor")
         r.get("phi", "states", why="for the bank angle of a turn")
         _flight(b, model, speed, altitude, 0.0, phi=None, psi_rate=None)
@@ -268,8 +330,15 @@ def turn(model: Model, speed: float, altitude: float | None = None, *, turn_rate
     return b.spec("turn", args)
 
 
-def pullup(model: Model, speed: float, altitude: float | None = None, *, pitch_rate: float,
-           gamma: float = 0.0, roles: Mapping[str, Any] | None = None) -> TrimSpec:
+def pullup(
+    model: Model,
+    speed: float,
+    altitude: float | None = None,
+    *,
+    pitch_rate: float,
+    gamma: float = 0.0,
+    roles: Mapping[str, Any] | None = None,
+) -> TrimSpec:
     """Symmetric pull-up (push-over) at a steady pitch rate ``pitch_rate`` through flight-path angle ``gamma``.
 
     The pitch attitude ``theta`` is left to rotate (its derivative is not constrained); every other
@@ -312,8 +381,9 @@ def roll(model: Model, roll_rate: float, *, roles: Mapping[str, Any] | None = No
     return b.spec("roll", {"roll_rate": roll_rate}, objective=objective)
 
 
-def spin(model: Model, spin_rate: float, *, axis: str | int = "z",
-         roles: Mapping[str, Any] | None = None) -> TrimSpec:
+def spin(
+    model: Model, spin_rate: float, *, axis: str | int = "z", roles: Mapping[str, Any] | None = None
+) -> TrimSpec:
     """Torque-free steady spin with rate ``spin_rate`` [rad/s] about body ``axis`` (``"x"``, ``"y"``, ``"z"``).
 
     All control inputs are held at zero (torque-free); attitude and position states are held and their
@@ -344,7 +414,12 @@ def spin(model: Model, spin_rate: float, *, axis: str | int = "z",
 
 #: The built-in conditions by name.
 CONDITIONS: dict[str, Callable[..., TrimSpec]] = {
-    "level": level, "climb": climb, "turn": turn, "pullup": pullup, "roll": roll, "spin": spin,
+    "level": level,
+    "climb": climb,
+    "turn": turn,
+    "pullup": pullup,
+    "roll": roll,
+    "spin": spin,
 }
 
 
@@ -363,8 +438,12 @@ def condition_arguments(name_or_fn: str | Callable[..., TrimSpec]) -> tuple[str,
     return tuple(p for p in params if p != "roles")
 
 
-def make_spec(model: Model, condition: str | Callable[..., TrimSpec], arguments: Mapping[str, Any],
-              roles: Mapping[str, Any] | None = None) -> TrimSpec:
+def make_spec(
+    model: Model,
+    condition: str | Callable[..., TrimSpec],
+    arguments: Mapping[str, Any],
+    roles: Mapping[str, Any] | None = None,
+) -> TrimSpec:
     """Call a condition with validated argument names (unknown names raise naming the argument)."""
     fn = condition_function(condition) if isinstance(condition, str) else condition
     known = condition_arguments(fn)
@@ -374,9 +453,14 @@ def make_spec(model: Model, condition: str | Callable[..., TrimSpec], arguments:
             raise UnknownSignalError(k, f"argument of condition {cname!r}", known)
     try:
         return fn(model, **arguments, roles=roles)
-    except TypeError as exc:
-        missing = [p for p, v in inspect.signature(fn).parameters.items()
-                   if v.default is inspect.Parameter.empty and p != "model" and p not in arguments]
+    except TypeError:
+        missing = [
+            p
+            for p, v in inspect.signature(fn).parameters.items()
+            if v.default is inspect.Parameter.empty and p != "model" and p not in arguments
+        ]
         if missing:
-            raise SpecificationError(f"condition {getattr(fn, '__name__', '?')!r} needs argument(s) {missing}") from None
+            raise SpecificationError(
+                f"condition {getattr(fn, '__name__', '?')!r} needs argument(s) {missing}"
+            ) from None
         raise

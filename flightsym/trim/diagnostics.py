@@ -91,8 +91,11 @@ class Diagnostics:
     @property
     def structurally_sound(self) -> bool:
         """No dead equation, no dead unknown, and full structural rank."""
-        return (not self.dead_equations and not self.dead_unknowns
-                and self.structural_rank == min(self.n_unknowns, self.n_equations))
+        return (
+            not self.dead_equations
+            and not self.dead_unknowns
+            and self.structural_rank == min(self.n_unknowns, self.n_equations)
+        )
 
     def updated(self, **changes: Any) -> Diagnostics:
         """A copy with some fields replaced."""
@@ -100,14 +103,18 @@ class Diagnostics:
 
     def counts(self) -> str:
         """``"10 unknowns (alpha, ...), 10 equations (der(V), ...)"``."""
-        return (f"{self.n_unknowns} unknowns ({', '.join(self.unknowns) or 'none'}), "
-                f"{self.n_equations} equations ({', '.join(self.equations) or 'none'})"
-                + (f", {len(self.inequalities)} inequalities" if self.inequalities else ""))
+        return (
+            f"{self.n_unknowns} unknowns ({', '.join(self.unknowns) or 'none'}), "
+            f"{self.n_equations} equations ({', '.join(self.equations) or 'none'})"
+            + (f", {len(self.inequalities)} inequalities" if self.inequalities else "")
+        )
 
     def describe_bounds(self) -> str:
         """``"elevator at its lower bound -0.349"`` for each active bound."""
-        return ", ".join(f"{n} ({self.unknown_kinds.get(n, '?')}) at its {side} bound {self.bound_values.get(n, math.nan):.6g}"
-                         for n, side in self.active_bounds.items())
+        return ", ".join(
+            f"{n} ({self.unknown_kinds.get(n, '?')}) at its {side} bound {self.bound_values.get(n, math.nan):.6g}"
+            for n, side in self.active_bounds.items()
+        )
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready representation (non-finite numbers become ``None``)."""
@@ -140,11 +147,15 @@ class Diagnostics:
             lines.append(f"free variables that affect no equation: {', '.join(self.dead_unknowns)}")
         if self.residuals:
             worst = max(self.residuals.values(), key=abs, default=0.0)
-            lines.append(f"max |residual| {abs(worst):.3g} (tolerance {self.tolerance:.3g}); "
-                         f"condition number {self.condition_number:.3g}")
+            lines.append(
+                f"max |residual| {abs(worst):.3g} (tolerance {self.tolerance:.3g}); "
+                f"condition number {self.condition_number:.3g}"
+            )
         if self.active_bounds:
             lines.append(f"active bounds: {self.describe_bounds()}")
         if self.unsatisfied:
-            lines.append("unsatisfied: " + ", ".join(f"{e} = {self.residuals[e]:.3g}" for e in self.unsatisfied))
+            lines.append(
+                "unsatisfied: " + ", ".join(f"{e} = {self.residuals[e]:.3g}" for e in self.unsatisfied)
+            )
         lines.extend(self.notes)
         return "\n".join(lines)

@@ -114,8 +114,15 @@ class TrimSpec:
     def __post_init__(self) -> None:
         set_ = object.__setattr__
         set_(self, "arguments", FrozenMapping(dict(self.arguments or {})))
-        labels = {"fixed": "fixed value", "parameters": "parameter", "guess": "guess", "scale": "scale",
-                  "derivatives": "derivative target", "outputs": "output target", "objective": "objective weight"}
+        labels = {
+            "fixed": "fixed value",
+            "parameters": "parameter",
+            "guess": "guess",
+            "scale": "scale",
+            "derivatives": "derivative target",
+            "outputs": "output target",
+            "objective": "objective weight",
+        }
         for name, label in labels.items():
             set_(self, name, _frozen_floats(getattr(self, name), label))
         for name in ("bounds", "output_bounds"):

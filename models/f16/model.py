@@ -46,11 +46,31 @@ LIMITS = {
 
 #: Role name -> signal name, for trim and linearization.
 ROLES = {
-    "speed": "VT", "altitude": "altitude", "alpha": "alpha", "beta": "beta", "gamma": "gamma",
-    "phi": "phi", "theta": "theta", "psi": "psi", "p": "P", "q": "Q", "r": "R", "north": "north",
-    "east": "east", "load_factor": "nz", "lateral_acceleration": "ny", "throttle": "throttle",
-    "elevator": "elevator", "aileron": "aileron", "rudder": "rudder", "power": "power", "qbar": "qbar",
-    "S": "S", "cbar": "cbar", "b": "b", "mass": "mass",
+    "speed": "VT",
+    "altitude": "altitude",
+    "alpha": "alpha",
+    "beta": "beta",
+    "gamma": "gamma",
+    "phi": "phi",
+    "theta": "theta",
+    "psi": "psi",
+    "p": "P",
+    "q": "Q",
+    "r": "R",
+    "north": "north",
+    "east": "east",
+    "load_factor": "nz",
+    "lateral_acceleration": "ny",
+    "throttle": "throttle",
+    "elevator": "elevator",
+    "aileron": "aileron",
+    "rudder": "rudder",
+    "power": "power",
+    "qbar": "qbar",
+    "S": "S",
+    "cbar": "cbar",
+    "b": "b",
+    "mass": "mass",
 }
 
 _ROUNDED_KEYS = ("c1", "c2", "c3", "c4", "c5", "c6", "c7", "c8", "c9")
@@ -81,7 +101,9 @@ def rounded_constants(data: dict[str, Any]) -> dict[str, float]:
     for key in _ROUNDED_KEYS:
         match = re.search(rf"\b{key}=([-+0-9.eE]+)", note)
         if match is None:
-            raise ModelDefinitionError(f"F-16 data file: rounded constant {key!r} not found in the inertia note")
+            raise ModelDefinitionError(
+                f"F-16 data file: rounded constant {key!r} not found in the inertia note"
+            )
         found[key] = float(match.group(1).rstrip(","))
     return found
 
@@ -106,8 +128,14 @@ class F16Tables:
         beta = np.asarray(bp["beta_deg_control_tables"], dtype=float)
 
         def grid(name, axes, values, axis_names):
-            return Table.from_grid(axes, values, method="linear", extrapolation="linear", name=f"f16_{name}",
-                                   axis_names=axis_names)
+            return Table.from_grid(
+                axes,
+                values,
+                method="linear",
+                extrapolation="linear",
+                name=f"f16_{name}",
+                axis_names=axis_names,
+            )
 
         def data_of(name):
             return np.asarray(_get(tabs, name, "data"), dtype=float)
@@ -134,7 +162,9 @@ class F16Tables:
         mach = np.arange(6) * 0.2
         # Data layout table[mach_index][alt_index]; the Table wants values[alt, mach].
         self.thrust = {
-            level: grid(f"thrust_{level}", (alt, mach), np.asarray(eng[level], dtype=float).T, ("altitude_ft", "mach"))
+            level: grid(
+                f"thrust_{level}", (alt, mach), np.asarray(eng[level], dtype=float).T, ("altitude_ft", "mach")
+            )
             for level in ("idle", "mil", "max")
         }
 
@@ -173,8 +203,9 @@ def power_rate(power: Any, command: Any) -> Any:
     """
     cmd_hi = command >= 50.0
     pow_hi = power >= 50.0
-    target = B.if_else(cmd_hi, B.if_else(pow_hi, command, 60.0 + 0.0 * power),
-                       B.if_else(pow_hi, 40.0 + 0.0 * power, command))
+    target = B.if_else(
+        cmd_hi, B.if_else(pow_hi, command, 60.0 + 0.0 * power), B.if_else(pow_hi, 40.0 + 0.0 * power, command)
+    )
     rate = B.if_else(pow_hi, 5.0 + 0.0 * power, _rtau(target - power))
     return rate * (target - power)
 
@@ -189,8 +220,22 @@ def thrust(tables: F16Tables, power: Any, altitude: Any, mach: Any) -> Any:
     return B.if_else(power < 50.0, low, high)
 
 
-def coefficients(tables: F16Tables, alpha: Any, beta: Any, VT: Any, P: Any, Q: Any, R: Any, el: Any, ail: Any,
-                 rdr: Any, xcg: Any, xcg_ref: Any, cbar: Any, span: Any) -> dict[str, Any]:
+def coefficients(
+    tables: F16Tables,
+    alpha: Any,
+    beta: Any,
+    VT: Any,
+    P: Any,
+    Q: Any,
+    R: Any,
+    el: Any,
+    ail: Any,
+    rdr: Any,
+    xcg: Any,
+    xcg_ref: Any,
+    cbar: Any,
+    span: Any,
+) -> dict[str, Any]:
     """Body-axis coefficient build-up of Appendix A (angles in radians, deflections in degrees).
 
     Returns ``CXT, CYT, CZT`` (force) and ``ClT, CmT, CnT`` (moment) as in the data file's ``build_up``.
@@ -206,11 +251,20 @@ def coefficients(tables: F16Tables, alpha: Any, beta: Any, VT: Any, P: Any, Q: A
     CXT = tables.CX(a, el) + cq * d["CXq"]
     CYT = -0.02 * bd + 0.021 * dail + 0.086 * drdr + b2v * (d["CYr"] * R + d["CYp"] * P)
     CZT = tables.CZ(a) * (1.0 - (bd / 57.3) ** 2) - 0.19 * (el / 25.0) + cq * d["CZq"]
-    ClT = (tables.CL_roll(a, bd) + tables.DLDA(a, bd) * dail + tables.DLDR(a, bd) * drdr
-           + b2v * (d["Clr"] * R + d["Clp"] * P))
+    ClT = (
+        tables.CL_roll(a, bd)
+        + tables.DLDA(a, bd) * dail
+        + tables.DLDR(a, bd) * drdr
+        + b2v * (d["Clr"] * R + d["Clp"] * P)
+    )
     CmT = tables.CM(a, el) + cq * d["Cmq"] + CZT * (xcg_ref - xcg)
-    CnT = (tables.CN_yaw(a, bd) + tables.DNDA(a, bd) * dail + tables.DNDR(a, bd) * drdr
-           + b2v * (d["Cnr"] * R + d["Cnp"] * P) - CYT * (xcg_ref - xcg) * cbar / span)
+    CnT = (
+        tables.CN_yaw(a, bd)
+        + tables.DNDA(a, bd) * dail
+        + tables.DNDR(a, bd) * drdr
+        + b2v * (d["Cnr"] * R + d["Cnp"] * P)
+        - CYT * (xcg_ref - xcg) * cbar / span
+    )
     return {"CXT": CXT, "CYT": CYT, "CZT": CZT, "ClT": ClT, "CmT": CmT, "CnT": CnT}
 
 
@@ -250,36 +304,81 @@ def build(*, inertia: str = "exact") -> Model:
 
     b = ModelBuilder("f16", "nonlinear F-16, Stevens, Lewis & Johnson (3rd ed.) Appendix A", unit_system="US")
     s = aircraft_wind.declare_states(b, units="US")
-    power = b.state("power", "percent", "engine power level (0-100; above 50 is afterburner)",
-                    lower=0.0, upper=100.0)
+    power = b.state(
+        "power", "percent", "engine power level (0-100; above 50 is afterburner)", lower=0.0, upper=100.0
+    )
 
-    throttle = b.input("throttle", "1", "throttle setting (0 idle, 0.77 military, 1 maximum)",
-                       lower=LIMITS["throttle"][0], upper=LIMITS["throttle"][1])
-    elevator = b.input("elevator", "rad", "elevator deflection, positive trailing edge down (nose down)",
-                       lower=LIMITS["elevator"][0], upper=LIMITS["elevator"][1])
-    aileron = b.input("aileron", "rad", "aileron deflection, positive for negative rolling moment",
-                      lower=LIMITS["aileron"][0], upper=LIMITS["aileron"][1])
-    rudder = b.input("rudder", "rad", "rudder deflection, positive trailing edge left (nose left)",
-                     lower=LIMITS["rudder"][0], upper=LIMITS["rudder"][1])
+    throttle = b.input(
+        "throttle",
+        "1",
+        "throttle setting (0 idle, 0.77 military, 1 maximum)",
+        lower=LIMITS["throttle"][0],
+        upper=LIMITS["throttle"][1],
+    )
+    elevator = b.input(
+        "elevator",
+        "rad",
+        "elevator deflection, positive trailing edge down (nose down)",
+        lower=LIMITS["elevator"][0],
+        upper=LIMITS["elevator"][1],
+    )
+    aileron = b.input(
+        "aileron",
+        "rad",
+        "aileron deflection, positive for negative rolling moment",
+        lower=LIMITS["aileron"][0],
+        upper=LIMITS["aileron"][1],
+    )
+    rudder = b.input(
+        "rudder",
+        "rad",
+        "rudder deflection, positive trailing edge left (nose left)",
+        lower=LIMITS["rudder"][0],
+        upper=LIMITS["rudder"][1],
+    )
 
     src = f"{SOURCE}; data file f16_stevens_lewis.json"
-    xcg = b.parameter("xcg", float(geom["xcg_ref_fraction_of_cbar"]), "1",
-                      "centre-of-gravity position, fraction of the mean chord", source=src, lower=0.0, upper=1.0)
-    xcg_ref = b.parameter("xcg_ref", float(geom["xcg_ref_fraction_of_cbar"]), "1",
-                          "reference c.g. position of the moment data, fraction of the mean chord", source=src)
+    xcg = b.parameter(
+        "xcg",
+        float(geom["xcg_ref_fraction_of_cbar"]),
+        "1",
+        "centre-of-gravity position, fraction of the mean chord",
+        source=src,
+        lower=0.0,
+        upper=1.0,
+    )
+    xcg_ref = b.parameter(
+        "xcg_ref",
+        float(geom["xcg_ref_fraction_of_cbar"]),
+        "1",
+        "reference c.g. position of the moment data, fraction of the mean chord",
+        source=src,
+    )
     S = b.parameter("S", float(geom["S_ft2"]), "ft^2", "wing reference area", source=src, lower=0.0)
     span = b.parameter("b", float(geom["b_ft"]), "ft", "wing span", source=src, lower=0.0)
     cbar = b.parameter("cbar", float(geom["cbar_ft"]), "ft", "mean aerodynamic chord", source=src, lower=0.0)
-    mass = b.parameter("mass", 1.0 / float(mass_data["inverse_mass_per_slug"]), "slug",
-                       "vehicle mass (1/m = 1.57e-3 1/slug reproduces the book's results)", source=src, lower=0.0)
+    mass = b.parameter(
+        "mass",
+        1.0 / float(mass_data["inverse_mass_per_slug"]),
+        "slug",
+        "vehicle mass (1/m = 1.57e-3 1/slug reproduces the book's results)",
+        source=src,
+        lower=0.0,
+    )
     g = b.parameter("g", float(mass_data["g_ft_s2"]), "ft/s^2", "gravitational acceleration", source=src)
-    h_eng = b.parameter("h_engine", float(inertia_data["engine_angular_momentum_slugft2_s"]), "slug*ft^2/s",
-                        "engine angular momentum along body x", source=src)
+    h_eng = b.parameter(
+        "h_engine",
+        float(inertia_data["engine_angular_momentum_slugft2_s"]),
+        "slug*ft^2/s",
+        "engine angular momentum along body x",
+        source=src,
+    )
 
     rho, mach, qbar = atmosphere(s.altitude, s.VT)
     el_deg, ail_deg, rdr_deg = elevator * RTOD, aileron * RTOD, rudder * RTOD
-    coef = coefficients(tables, s.alpha, s.beta, s.VT, s.P, s.Q, s.R, el_deg, ail_deg, rdr_deg, xcg, xcg_ref,
-                        cbar, span)
+    coef = coefficients(
+        tables, s.alpha, s.beta, s.VT, s.P, s.Q, s.R, el_deg, ail_deg, rdr_deg, xcg, xcg_ref, cbar, span
+    )
     thr = thrust(tables, power, s.altitude, mach)
     qS = qbar * S
     F_b = ca.vertcat(qS * coef["CXT"] + thr, qS * coef["CYT"], qS * coef["CZT"])
@@ -287,21 +386,30 @@ def build(*, inertia: str = "exact") -> Model:
     H_R = ca.vertcat(h_eng, 0, 0)
 
     if inertia == "exact":
-        Jxx = b.parameter("Jxx", float(inertia_data["Jxx"]), "slug*ft^2", "roll moment of inertia", source=src,
-                          lower=0.0)
-        Jyy = b.parameter("Jyy", float(inertia_data["Jyy"]), "slug*ft^2", "pitch moment of inertia", source=src,
-                          lower=0.0)
-        Jzz = b.parameter("Jzz", float(inertia_data["Jzz"]), "slug*ft^2", "yaw moment of inertia", source=src,
-                          lower=0.0)
-        Jxz = b.parameter("Jxz", float(inertia_data["Jxz"]), "slug*ft^2",
-                          "product of inertia as the book defines it, integral(x z dm) (tensor entry is -Jxz)",
-                          source=src)
+        Jxx = b.parameter(
+            "Jxx", float(inertia_data["Jxx"]), "slug*ft^2", "roll moment of inertia", source=src, lower=0.0
+        )
+        Jyy = b.parameter(
+            "Jyy", float(inertia_data["Jyy"]), "slug*ft^2", "pitch moment of inertia", source=src, lower=0.0
+        )
+        Jzz = b.parameter(
+            "Jzz", float(inertia_data["Jzz"]), "slug*ft^2", "yaw moment of inertia", source=src, lower=0.0
+        )
+        Jxz = b.parameter(
+            "Jxz",
+            float(inertia_data["Jxz"]),
+            "slug*ft^2",
+            "product of inertia as the book defines it, integral(x z dm) (tensor entry is -Jxz)",
+            source=src,
+        )
         J = inertia_tensor(Jxx, Jyy, Jzz, 0.0, -Jxz, 0.0)
         rhs = aircraft_wind.set_equations(b, s, F_b, tau_b, mass=mass, g=g, inertia=J, rotor_momentum=H_R)
     else:
         c_vals = rounded_constants(data)
-        c = {k: b.parameter(k, v, "(mixed)", f"the book's rounded inertia constant {k}", source=src)
-             for k, v in c_vals.items()}
+        c = {
+            k: b.parameter(k, v, "(mixed)", f"the book's rounded inertia constant {k}", source=src)
+            for k, v in c_vals.items()
+        }
         rates = rounded_rate_equations(c, s.omega_b, tau_b, h_eng)
         rhs = aircraft_wind.set_equations(b, s, F_b, tau_b, mass=mass, g=g, rate_equation=rates)
     b.set_derivative("power", power_rate(power, power_command(throttle)))
@@ -314,8 +422,12 @@ def build(*, inertia: str = "exact") -> Model:
     b.output("ny", ny, "g", "lateral acceleration Y/(m g) at the c.g.")
     b.output("mach", mach, "1", "Mach number (book atmosphere)")
     b.output("qbar", qbar, "lbf/ft^2", "dynamic pressure (book atmosphere)")
-    b.output("gamma", aircraft_wind.flight_path_angle(s.VT, rhs["altitude_rate"]), "rad",
-             "flight-path angle asin(altitude rate / VT)")
+    b.output(
+        "gamma",
+        aircraft_wind.flight_path_angle(s.VT, rhs["altitude_rate"]),
+        "rad",
+        "flight-path angle asin(altitude rate / VT)",
+    )
 
     for name, expr, unit, desc in (
         ("X", F_b[0], "lbf", "aerodynamic + thrust force, body x"),
@@ -340,7 +452,11 @@ def build(*, inertia: str = "exact") -> Model:
     b.metadata["source"] = SOURCE
     b.metadata["inertia"] = inertia
     b.metadata["angle_convention"] = "alpha = atan(W/U), beta = asin(V/VT) (Stevens & Lewis)"
-    b.metadata["table_interpolation"] = "multilinear, linear extrapolation beyond the breakpoints (book's rule)"
-    b.metadata["notes"] = ("elevator, aileron, rudder in radians in the API; converted to degrees for the "
-                           "tables. CL_roll/CN_yaw use the mirrored (odd) table over beta = -30..30 deg.")
+    b.metadata["table_interpolation"] = (
+        "multilinear, linear extrapolation beyond the breakpoints (book's rule)"
+    )
+    b.metadata["notes"] = (
+        "elevator, aileron, rudder in radians in the API; converted to degrees for the "
+        "tables. CL_roll/CN_yaw use the mirrored (odd) table over beta = -30..30 deg."
+    )
     return b.build()

@@ -16,7 +16,13 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from flightsym import orbits as o
-from flightsym.errors import FlightsymError, NonFiniteInputError, OutOfRangeError, ShapeError
+from flightsym.errors import (
+    ConvergenceError,
+    FlightsymError,
+    NonFiniteInputError,
+    OutOfRangeError,
+    ShapeError,
+)
 
 MU_EARTH = 398600.4418  # km^3/s^2
 RNG = np.random.default_rng(20240611)
@@ -370,6 +376,18 @@ def test_propagate_edge_cases():
     np.testing.assert_allclose(
         o.specific_energy(rr, vv, MU_EARTH), o.specific_energy(r0, vr, MU_EARTH), rtol=1e-12
     )
+    # a hyperbolic time so large that cosh overflows everywhere is reported, not returned as a state
+    with pytest.raises(ConvergenceError, match="propagate"):
+        o.propagate(r0, np.array([0, 12.0, 0]), 1e200, MU_EARTH)
+    # very long hyperbolic and parabolic flights stay on the energy integral
+    for v_esc_factor, dt_long in ((1.5, 1e12), (1.0, 1e10)):
+        v_long = np.array([0, v_esc_factor * math.sqrt(2 * MU_EARTH / 7000.0), 0.3])
+        rl, vl = o.propagate(r0, v_long, dt_long, MU_EARTH)
+        e0 = o.specific_energy(r0, v_long, MU_EARTH)
+        assert abs(o.specific_energy(rl, vl, MU_EARTH) - e0) <= 1e-14 * np.dot(v_long, v_long)
+        # r x v of nearly parallel, huge vectors carries rounding ~eps |r| |v|
+        h_tol = 8 * np.finfo(float).eps * np.linalg.norm(rl) * np.linalg.norm(vl)
+        np.testing.assert_allclose(np.cross(rl, vl), np.cross(r0, v_long), rtol=1e-12, atol=h_tol)
     # batch broadcasting of states against times
     rb, vb = o.propagate(
         np.stack([r0, 2 * r0]), np.stack([v0, v0 / 2]), np.array([[1.0], [2.0], [3.0]]), MU_EARTH

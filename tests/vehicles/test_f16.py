@@ -67,8 +67,21 @@ def _inputs(**kw):
 
 
 def _level_state(alpha, VT=502.0, h=0.0, power=20.0):
-    return {"VT": VT, "alpha": alpha, "beta": 0.0, "phi": 0.0, "theta": alpha, "psi": 0.0, "P": 0.0, "Q": 0.0,
-            "R": 0.0, "north": 0.0, "east": 0.0, "altitude": h, "power": power}
+    return {
+        "VT": VT,
+        "alpha": alpha,
+        "beta": 0.0,
+        "phi": 0.0,
+        "theta": alpha,
+        "psi": 0.0,
+        "P": 0.0,
+        "Q": 0.0,
+        "R": 0.0,
+        "north": 0.0,
+        "east": 0.0,
+        "altitude": h,
+        "power": power,
+    }
 
 
 # ------------------------------------------------------------------------------- published check
@@ -98,7 +111,9 @@ def test_signals_bounds_roles(exact):
     assert exact.states.names == aircraft_wind_names()
     assert exact.inputs.names == ("throttle", "elevator", "aileron", "rudder")
     lo, hi = exact.inputs.lower, exact.inputs.upper
-    np.testing.assert_allclose(lo, [0.0, -math.radians(25), -math.radians(21.5), -math.radians(30)], rtol=1e-15)
+    np.testing.assert_allclose(
+        lo, [0.0, -math.radians(25), -math.radians(21.5), -math.radians(30)], rtol=1e-15
+    )
     np.testing.assert_allclose(hi, [1.0, math.radians(25), math.radians(21.5), math.radians(30)], rtol=1e-15)
     assert exact.parameters["xcg"].default == 0.35
     for name in ("VT", "alpha", "beta", "nz", "ny", "mach", "qbar", "gamma"):
@@ -170,8 +185,9 @@ def test_mirrored_roll_yaw_tables_are_sign_beta_times_abs_table(f16mod, data, al
     bp = data["aero"]["breakpoints"]
     for name in ("CL_roll", "CN_yaw"):
         z = np.asarray(data["aero"]["tables"][name]["data"], float).T  # [alpha, |beta|]
-        ref = math.copysign(1.0, beta_deg) * _interp2(bp["alpha_deg"], bp["abs_beta_deg"], z, alpha_deg,
-                                                      abs(beta_deg))
+        ref = math.copysign(1.0, beta_deg) * _interp2(
+            bp["alpha_deg"], bp["abs_beta_deg"], z, alpha_deg, abs(beta_deg)
+        )
         assert float(getattr(tabs, name)(alpha_deg, beta_deg)) == pytest.approx(ref, rel=1e-10, abs=1e-13)
 
 
@@ -220,7 +236,9 @@ def test_power_lag_matches_book_logic(f16mod, power, throttle):
     ref = _fortran_pdot(power, cmd)
     assert float(f16mod.power_rate(power, cmd)) == pytest.approx(ref, rel=1e-13, abs=1e-13)
     p_s, c_s = ca.SX.sym("p"), ca.SX.sym("c")
-    fn = ca.Function("pd", [p_s, c_s], [f16mod.power_rate(p_s, c_s), ca.jacobian(f16mod.power_rate(p_s, c_s), p_s)])
+    fn = ca.Function(
+        "pd", [p_s, c_s], [f16mod.power_rate(p_s, c_s), ca.jacobian(f16mod.power_rate(p_s, c_s), p_s)]
+    )
     val, slope = fn(power, cmd)
     assert float(val) == pytest.approx(ref, rel=1e-13, abs=1e-13)
     assert math.isfinite(float(slope))
@@ -288,9 +306,13 @@ def test_sideslip_derivatives_at_zero_beta(exact):
 
 def _stevens_vb_jacobian(VT, a, bt):
     ca_, sa, cb, sb = math.cos(a), math.sin(a), math.cos(bt), math.sin(bt)
-    return np.array([[ca_ * cb, -VT * sa * cb, -VT * ca_ * sb],
-                     [sb, 0.0, VT * cb],
-                     [sa * cb, VT * ca_ * cb, -VT * sa * sb]])
+    return np.array(
+        [
+            [ca_ * cb, -VT * sa * cb, -VT * ca_ * sb],
+            [sb, 0.0, VT * cb],
+            [sa * cb, VT * ca_ * cb, -VT * sa * sb],
+        ]
+    )
 
 
 @pytest.mark.parametrize("which", ["check", "level"])
@@ -310,13 +332,37 @@ def test_same_forces_same_derivatives_as_rigid_body(exact, data, which):
     C = np.asarray(rotations.dcm_from_euler("321", [st_["psi"], st_["theta"], st_["phi"]]))
     v_r = C.T @ v_b
     omega = np.array([st_["P"], st_["Q"], st_["R"]])
-    x_rb = {"x": st_["north"], "y": st_["east"], "z": -st_["altitude"], "vx": v_r[0], "vy": v_r[1],
-            "vz": v_r[2], "P": omega[0], "Q": omega[1], "R": omega[2], "psi": st_["psi"], "theta": st_["theta"],
-            "phi": st_["phi"]}
-    u_rb = {"Fx_c": aux["X"], "Fy_c": aux["Y"], "Fz_c": aux["Z"], "L_c": aux["L"], "M_c": aux["M"],
-            "N_c": aux["N"]}
-    p_rb = {"m": par["mass"], "Jxx": par["Jxx"], "Jyy": par["Jyy"], "Jzz": par["Jzz"], "Jxz": -par["Jxz"],
-            "HRx": par["h_engine"], "gz": par["g"]}
+    x_rb = {
+        "x": st_["north"],
+        "y": st_["east"],
+        "z": -st_["altitude"],
+        "vx": v_r[0],
+        "vy": v_r[1],
+        "vz": v_r[2],
+        "P": omega[0],
+        "Q": omega[1],
+        "R": omega[2],
+        "psi": st_["psi"],
+        "theta": st_["theta"],
+        "phi": st_["phi"],
+    }
+    u_rb = {
+        "Fx_c": aux["X"],
+        "Fy_c": aux["Y"],
+        "Fz_c": aux["Z"],
+        "L_c": aux["L"],
+        "M_c": aux["M"],
+        "N_c": aux["N"],
+    }
+    p_rb = {
+        "m": par["mass"],
+        "Jxx": par["Jxx"],
+        "Jyy": par["Jyy"],
+        "Jzz": par["Jzz"],
+        "Jxz": -par["Jxz"],
+        "HRx": par["h_engine"],
+        "gz": par["g"],
+    }
     d = rb.named("states", rb.state_derivative(x_rb, u_rb, p=p_rb))
     for n in ("P", "Q", "R", "psi", "theta", "phi"):
         assert xdot[n] == pytest.approx(d[n], rel=1e-10, abs=1e-12), n
@@ -379,3 +425,19 @@ def test_set_equations_requires_exactly_one_rate_form():
         aw.set_equations(b, s, F, F, mass=1.0, g=1.0)
     with pytest.raises(ModelDefinitionError, match="exactly one"):
         aw.set_equations(b, s, F, F, mass=1.0, g=1.0, inertia=ca.DM.eye(3), rate_equation=F)
+
+
+def test_published_level_trim_is_nearly_an_equilibrium(rounded):
+    # Stevens, Lewis & Johnson 3rd ed., Table 3.6-3 (steady level flight, VT = 502 ft/s, h = 0, xcg = 0.35):
+    # alpha = 2.1109 deg, throttle = 0.1385, elevator = -0.7588 deg (published to 4-5 digits, so the residual
+    # accelerations are small but not zero: tolerances match that rounding).
+    a = math.radians(2.1109)
+    x = _level_state(a, VT=502.0, h=0.0, power=64.94 * 0.1385)
+    xdot = rounded.named(
+        "states", rounded.state_derivative(x, _inputs(throttle=0.1385, elevator=math.radians(-0.7588)))
+    )
+    assert abs(xdot["VT"]) < 5e-3
+    assert abs(xdot["alpha"]) < 5e-4
+    assert abs(xdot["Q"]) < 5e-4
+    assert abs(xdot["power"]) < 1e-9
+    assert xdot["altitude"] == pytest.approx(0.0, abs=1e-9)

@@ -1,0 +1,134 @@
+"""Trim benchmarks: flightsym vs python-control's find_operating_point on the same model.
+
+``run(quick)`` returns ``[{name, flightsym_s, peer, peer_s, ratio, note}]`` (seconds per operation;
+ratio = peer_s / flightsym_s, so > 1 means flightsym is faster).  Uses the bundled F-16 (Stevens & Lewis)
+at 502 ft/s, sea level, xcg 0.35.  JSBSim's own trim is reported only when ``jsbsim`` is installed.
+Benchmarks never fail; they print.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+
+import numpy as np
+
+
+def _best(fn, repeat: int) -> float:
+    best = float("inf")
+    for _ in range(repeat):
+        t = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t)
+    return best
+
+
+def _row(name, fs, peer=None, peer_s=None, note=""):
+    ratio = (peer_s / fs) if (peer_s is not None and fs) else None
+    return {"name": name, "flightsym_s": fs, "peer": peer, "peer_s": peer_s, "ratio": ratio, "note": note}
+
+
+def run(quick: bool = False) -> list[dict]:
+    """Run the trim benchmarks; ``quick`` shrinks the sweep and repetitions."""
+    import flightsym
+    from flightsym.trim import TrimProblem, level, sweep, trim
+
+    rows = []
+    model = flightsym.load_model("f16")
+    p = {"xcg": 0.35}
+    t = time.perf_counter()
+    cold = trim(model, "level", speed=502.0, altitude=0.0, parameters=p)
+    cold_s = time.perf_counter() - t
+    rows.append(
+        _row(
+            "f16 level trim, cold (first call after build)",
+            cold_s,
+            note=f"residual {cold.residual:.1e}, {cold.iterations} iterations; target <= 50 ms",
+        )
+    )
+
+    spec = level(model, 510.0, 0.0).with_parameters(**p)
+    problem = TrimProblem(model, spec)
+    reps = 5 if quick else 50
+    warm_s = _best(lambda: trim(model, spec, guess=cold, problem=problem), reps)
+    warm = trim(model, spec, guess=cold, problem=problem)
+
+    peer_s, note = None, ""
+    try:
+        import control
+
+        ix = [model.states.index(n) for n in model.states.names if n in spec.fixed]
+        idx = [model.states.index(n) for n in model.states.names if n not in spec.ignore]
+        iu: list[int] = []
+        sys_ = control.NonlinearIOSystem(
+            lambda _t, x, u, _p: model.state_derivative(x, u, p=p),
+            None,
+            states=model.nx,
+            inputs=model.nu,
+            outputs=model.nx,
+        )
+        x0 = np.array(cold.x)
+        x0[model.states.index("VT")] = 510.0
+        u0 = np.array(cold.u)
+        dx0 = np.zeros(model.nx)
+        dx0[model.states.index("north")] = 510.0
+
+        def peer():
+            return control.find_operating_point(
+                sys_, x0, u0, ix=ix, iu=iu, idx=idx, dx0=dx0, return_result=True
+            )
+
+        res = peer()
+        peer_s = _best(peer, max(2, reps // 10))
+        xe, ue = res.states, res.inputs
+        peer_res = float(np.max(np.abs(model.state_derivative(xe, ue, p=p)[idx] - dx0[idx])))
+        note = f"warm start; residual flightsym {warm.residual:.1e} vs python-control {peer_res:.1e}; target <= 2 ms"
+    except Exception as exc:  # noqa: BLE001 - a benchmark reports, never fails
+        note = f"python-control comparison unavailable: {type(exc).__name__}: {exc}"
+    rows.append(
+        _row(
+            "f16 level trim, warm (neighbouring point)",
+            warm_s,
+            "python-control find_operating_point",
+            peer_s,
+            note,
+        )
+    )
+
+    n_v, n_h = (10, 10) if quick else (40, 25)
+    grid = {"speed": np.linspace(350.0, 900.0, n_v), "altitude": np.linspace(0.0, 30000.0, n_h)}
+    t = time.perf_counter()
+    ds = sweep(model, "level", grid, parameters=p, progress=False)
+    sw = time.perf_counter() - t
+    rows.append(
+        _row(
+            f"f16 {n_v * n_h}-point speed x altitude sweep (continuation)",
+            sw,
+            note=f"{int(ds['success'].sum())}/{n_v * n_h} converged; target <= 3 s for 1000 points",
+        )
+    )
+
+    try:
+        import jsbsim  # noqa: F401
+
+        rows.append(
+            _row("jsbsim f16 trim", None, "jsbsim", None, "jsbsim installed but comparison not written")
+        )
+    except ImportError:
+        rows.append(
+            _row("f16 trim vs JSBSim", warm_s, "jsbsim", None, "jsbsim not installed: no reference figure")
+        )
+    return rows
+
+
+if __name__ == "__main__":
+    out = run(quick="--quick" in sys.argv)
+    if "--json" in sys.argv:
+        print(json.dumps(out))
+    else:
+        for r in out:
+            ratio = f"{r['ratio']:.1f}x" if r["ratio"] else "-"
+            fs = f"{r['flightsym_s'] * 1e3:.2f} ms" if r["flightsym_s"] is not None else "-"
+            ps = f"{r['peer_s'] * 1e3:.2f} ms" if r["peer_s"] is not None else "-"
+            print(f"{r['name']:<58} {fs:>10} {str(r['peer'] or ''):<36} {ps:>10} {ratio:>7}  {r['note']}")

@@ -1,0 +1,276 @@
+"""The ``flightsym trim`` and ``flightsym sweep`` subcommands (register with ``register_trim``/``register_sweep``).
+
+``flightsym trim MODEL --condition NAME [--set ARG=VALUE]... [--param NAME=VALUE]... [--role ROLE=SIGNAL]...
+[--json]`` prints a table, or with ``--json`` one object with the keys ``model, condition, success, states,
+inputs, outputs, parameters, residual, iterations, units, diagnostics`` (plus ``arguments``,
+``state_derivatives``, ``wall_time``, ``message``).  Exit 0 on success, 1 on a failed trim (the JSON is still
+printed), 2 on bad arguments.
+
+``flightsym sweep MODEL --condition NAME --grid ARG=SPEC [--grid ...] [--set ...] [--param ...]
+--output FILE [--jobs N] [--json]`` trims over the grid and writes the dataset to FILE: ``.json`` (the
+xarray ``to_dict`` layout, NaN as null) or ``.csv`` (one row per grid point).  A grid SPEC is
+``START:STOP:COUNT`` (inclusive linspace) or a comma list.  Exit 0 when the file was written and at least
+one point converged, 1 when every point failed, 2 on bad arguments.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import tempfile
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from flightsym import library
+from flightsym.cli.commands import BadArguments, emit_json, parse_assignments
+from flightsym.cli.format import print_table
+
+__all__ = ["register_trim", "register_sweep", "parse_grid"]
+
+
+def _roles(items: list[str] | None) -> dict[str, str]:
+    out: dict[str, str] = {}
+    for item in items or []:
+        role, sep, name = item.partition("=")
+        if not sep or not role.strip() or not name.strip():
+            raise BadArguments(f"--role {item!r} must have the form ROLE=SIGNAL")
+        out[role.strip()] = name.strip()
+    return out
+
+
+def _condition_args(condition: str, items: list[str] | None) -> dict[str, Any]:
+    args: dict[str, Any] = dict(parse_assignments(items, "--set"))
+    if condition == "spin" and "axis" in args:
+        axis = args["axis"]
+        if not float(axis).is_integer() or int(axis) not in (1, 2, 3):
+            raise BadArguments(f"--set axis={axis}: the spin axis must be 1, 2 or 3")
+        args["axis"] = int(axis)
+    return args
+
+
+def _clean(d: dict[str, float]) -> dict[str, float | None]:
+    return {k: (float(v) if math.isfinite(v) else None) for k, v in d.items()}
+
+
+def register_trim(sub: Any) -> None:
+    """Add the ``trim`` subcommand to an argparse subparsers object."""
+    p = sub.add_parser(
+        "trim",
+        help="trim a model at a flight condition",
+        description="Find an operating point of a bundled model (states, inputs, outputs) at a condition.",
+        epilog="example: flightsym trim f16 --condition level --set speed=502 --set altitude=0 --param xcg=0.35 --json",
+    )
+    p.add_argument("model", help="bundled model name")
+    p.add_argument("--condition", required=True, help="level, climb, turn, pullup, roll or spin")
+    p.add_argument(
+        "--set", action="append", metavar="ARG=VALUE", help="condition argument (model units, rad)"
+    )
+    p.add_argument("--param", action="append", metavar="NAME=VALUE", help="parameter override")
+    p.add_argument("--role", action="append", metavar="ROLE=SIGNAL", help="signal role override")
+    p.add_argument("--tol", type=float, default=None, help="residual tolerance (model units)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+
+    def run(args: argparse.Namespace) -> int:
+        from flightsym.trim import trim
+        from flightsym.trim.conditions import condition_function
+        from flightsym.trim.solver import DEFAULT_TOL
+
+        condition_function(args.condition)
+        cond_args = _condition_args(args.condition, args.set)
+        params = parse_assignments(args.param, "--param")
+        roles = _roles(args.role)
+        tol = DEFAULT_TOL if args.tol is None else args.tol
+        if not (math.isfinite(tol) and tol > 0):
+            raise BadArguments(f"--tol must be a positive number, got {args.tol}")
+        model = library.load_model(args.model)
+        result = trim(
+            model,
+            args.condition,
+            parameters=params,
+            roles=roles or None,
+            tol=tol,
+            raise_on_failure=False,
+            **cond_args,
+        )
+        if args.json:
+            obj = result.as_dict()
+            units = model.units()
+            names = set(obj["states"]) | set(obj["inputs"]) | set(obj["outputs"]) | set(obj["parameters"])
+            obj["units"] = {k: v for k, v in units.items() if k in names}
+            emit_json(obj)
+        else:
+            _print_result(model, result)
+        return 0 if result.success else 1
+
+    p.set_defaults(handler=run)
+
+
+def _print_result(model, result) -> None:
+    status = "converged" if result.success else "FAILED"
+    args = ", ".join(f"{k}={v}" for k, v in result.arguments.items())
+    print(
+        f"trim {result.condition} ({args}) of {model.name}: {status} in {result.iterations} iterations, "
+        f"max |residual| {result.residual:.3g}, {1e3 * result.wall_time:.1f} ms"
+    )
+    units = model.units()
+    free = set(result.free)
+    rows = []
+    for kind, values in (("state", result.states), ("input", result.inputs), ("output", result.outputs)):
+        for name, v in values.items():
+            deg = f"{math.degrees(v):.4f}" if units.get(name) == "rad" else ""
+            rows.append(
+                [
+                    kind,
+                    name,
+                    f"{v:.6g}",
+                    units.get(name, ""),
+                    deg,
+                    "free" if name in free else ("" if kind == "output" else "fixed"),
+                ]
+            )
+    print_table(["kind", "name", "value", "unit", "deg", ""], rows)
+    print(result.diagnostics.summary())
+    if not result.success:
+        print(result.message)
+
+
+def parse_grid(items: list[str] | None) -> dict[str, np.ndarray]:
+    """``["speed=100:300:5", "altitude=0,1000"]`` -> ``{name: values}``; malformed items raise BadArguments."""
+    out: dict[str, np.ndarray] = {}
+    for item in items or []:
+        name, sep, spec = item.partition("=")
+        name = name.strip()
+        if not sep or not name or not spec.strip():
+            raise BadArguments(f"--grid {item!r} must have the form NAME=START:STOP:COUNT or NAME=V1,V2,...")
+        try:
+            if ":" in spec:
+                start, stop, count = spec.split(":")
+                n = int(count)
+                if n < 1:
+                    raise ValueError
+                values = np.linspace(float(start), float(stop), n)
+            else:
+                values = np.array([float(v) for v in spec.split(",")])
+        except ValueError:
+            raise BadArguments(
+                f"--grid {name}: {spec!r} is not START:STOP:COUNT or a comma list of numbers"
+            ) from None
+        if not np.all(np.isfinite(values)):
+            raise BadArguments(f"--grid {name}: values must be finite")
+        if name in out:
+            raise BadArguments(f"--grid {name} given twice")
+        out[name] = values
+    if not out:
+        raise BadArguments("sweep needs at least one --grid NAME=SPEC")
+    return out
+
+
+def _nan_to_none(o: Any) -> Any:
+    if isinstance(o, float):
+        return o if math.isfinite(o) else None
+    if isinstance(o, dict):
+        return {k: _nan_to_none(v) for k, v in o.items()}
+    if isinstance(o, (list, tuple)):
+        return [_nan_to_none(v) for v in o]
+    if isinstance(o, (np.floating, np.integer, np.bool_)):
+        return _nan_to_none(o.item())
+    return o
+
+
+def write_dataset(ds: Any, path: Path) -> None:
+    """Write a sweep dataset atomically as JSON or CSV (chosen by the suffix)."""
+    suffix = path.suffix.lower()
+    if suffix not in (".json", ".csv"):
+        raise BadArguments(f"--output {path}: the file name must end in .json or .csv")
+    if suffix == ".json":
+        text = json.dumps(_nan_to_none(ds.to_dict(data="list")), allow_nan=False, default=str)
+    else:
+        text = ds.to_dataframe().to_csv()
+    fd, tmp = tempfile.mkstemp(dir=str(path.parent or Path(".")), prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def register_sweep(sub: Any) -> None:
+    """Add the ``sweep`` subcommand to an argparse subparsers object."""
+    p = sub.add_parser(
+        "sweep",
+        help="trim over a grid of conditions and parameters",
+        description="Run an envelope sweep of trims and write the dataset (.json or .csv).",
+        epilog="example: flightsym sweep f16 --condition level --grid speed=300:900:25 "
+        "--grid altitude=0:30000:7 --output envelope.json",
+    )
+    p.add_argument("model", help="bundled model name")
+    p.add_argument("--condition", required=True, help="level, climb, turn, pullup, roll or spin")
+    p.add_argument("--grid", action="append", metavar="NAME=SPEC", help="axis: START:STOP:COUNT or V1,V2,...")
+    p.add_argument("--set", action="append", metavar="ARG=VALUE", help="condition argument held fixed")
+    p.add_argument("--param", action="append", metavar="NAME=VALUE", help="parameter override")
+    p.add_argument("--role", action="append", metavar="ROLE=SIGNAL", help="signal role override")
+    p.add_argument("--output", required=True, help="file to write (.json or .csv)")
+    p.add_argument("--jobs", type=int, default=1, help="worker processes (default 1: serial)")
+    p.add_argument("--json", action="store_true", help="print one JSON summary object")
+
+    def run(args: argparse.Namespace) -> int:
+        from flightsym.trim import sweep
+        from flightsym.trim.conditions import condition_function
+
+        condition_function(args.condition)
+        grid = parse_grid(args.grid)
+        fixed = _condition_args(args.condition, args.set)
+        params = parse_assignments(args.param, "--param")
+        out = Path(args.output)
+        if out.suffix.lower() not in (".json", ".csv"):
+            raise BadArguments(f"--output {out}: the file name must end in .json or .csv")
+        if args.jobs < 1:
+            raise BadArguments(f"--jobs must be at least 1, got {args.jobs}")
+        model = library.load_model(args.model)
+        executor = None
+        if args.jobs > 1:
+            from concurrent.futures import ProcessPoolExecutor
+
+            executor = ProcessPoolExecutor(max_workers=args.jobs)
+        try:
+            ds = sweep(
+                model,
+                args.condition,
+                grid,
+                fixed=fixed,
+                parameters=params,
+                roles=_roles(args.role) or None,
+                executor=executor,
+                parallel_threshold=10**12,
+                progress=not args.json and None,
+            )
+        finally:
+            if executor is not None:
+                executor.shutdown()
+        write_dataset(ds, out)
+        ok = int(ds["success"].sum())
+        summary = {
+            "model": model.name,
+            "condition": args.condition,
+            "points": int(ds["success"].size),
+            "succeeded": ok,
+            "failed": int(ds["success"].size) - ok,
+            "output": str(out),
+            "grid": {k: v.tolist() for k, v in grid.items()},
+        }
+        if args.json:
+            emit_json(summary)
+        else:
+            print(
+                f"sweep {args.condition} of {model.name}: {ok}/{summary['points']} points converged; wrote {out}"
+            )
+        return 0 if ok > 0 else 1
+
+    p.set_defaults(handler=run)

@@ -1,0 +1,278 @@
+"""Envelope sweeps: trims over a grid of condition arguments and parameters.
+
+The grid is traversed in boustrophedon ("snake") order so that consecutive points are neighbours, and each
+point is warm-started from the last converged one (continuation); a point that fails warm is retried from the
+cold default guess.  A failed point is marked and never loses the others.
+
+Results are an ``xarray.Dataset`` with one dimension per grid axis, a data variable per state, input and
+output (NaN where the trim failed), and per-point ``success`` (bool), ``status`` (``"ok"``, ``"failed"``:
+the trim did not converge, ``"error"``: the point's specification was invalid), ``residual``, ``iterations``
+and ``message``.  A data variable whose name equals a grid axis gets its kind appended (``speed_output``).
+
+Parallel execution: pass any :class:`concurrent.futures.Executor` (a ``ProcessPoolExecutor``, a thread pool,
+or ``dask.distributed.Client.get_executor()``); the grid is split into contiguous chunks, each solved with
+continuation in one task.  Without an executor, sweeps of ``parallel_threshold`` points or more run on a
+process pool; smaller ones run serially in this process.  ``xarray`` and ``tqdm`` are optional extras
+(``pip install flightsym[sweep]``), imported only here.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Callable, Mapping, Sequence
+from concurrent.futures import Executor, ProcessPoolExecutor
+from typing import Any
+
+import numpy as np
+
+from flightsym.errors import FlightsymError, SpecificationError, UnknownSignalError
+from flightsym.model import Model
+from flightsym.trim.conditions import condition_arguments, make_spec
+from flightsym.trim.solver import DEFAULT_TOL, TrimProblem, trim
+
+__all__ = ["sweep", "snake_order"]
+
+
+def snake_order(shape: Sequence[int]) -> list[tuple[int, ...]]:
+    """Multi-indices of a grid in boustrophedon order: each step changes one index by one."""
+    order: list[tuple[int, ...]] = [()]
+    for n in shape:
+        new: list[tuple[int, ...]] = []
+        for k, prefix in enumerate(order):
+            rng = range(n) if k % 2 == 0 else range(n - 1, -1, -1)
+            new.extend(prefix + (i,) for i in rng)
+        order = new
+    return order
+
+
+def _solve_chunk(
+    model: Model,
+    condition: str | Callable,
+    tasks: list[tuple[int, dict, dict]],
+    roles: Mapping[str, Any] | None,
+    fixed: Mapping[str, Any],
+    parameters: Mapping[str, float],
+    tol: float,
+    max_iter: int,
+    method: str,
+    on_point: Callable[[], None] | None = None,
+) -> list:
+    """Solve consecutive grid points with continuation; returns one record per point."""
+    records = []
+    prev = None
+    problem: TrimProblem | None = None
+    for flat, args, params in tasks:
+        try:
+            spec = make_spec(model, condition, {**fixed, **args}, roles)
+            spec = spec.with_parameters(**{**parameters, **params})
+            if problem is None or not problem.compatible(spec):
+                problem = TrimProblem(model, spec)
+            # warm attempts skip the IPOPT fall-back; a failure that is not a saturation is retried cold
+            res = trim(
+                model,
+                spec,
+                guess=prev,
+                tol=tol,
+                max_iter=max_iter,
+                method=method,
+                raise_on_failure=False,
+                problem=problem,
+                fallback=prev is None,
+            )
+            if not res.success and prev is not None and not res.diagnostics.active_bounds:
+                cold = trim(
+                    model,
+                    spec,
+                    tol=tol,
+                    max_iter=max_iter,
+                    method=method,
+                    raise_on_failure=False,
+                    problem=problem,
+                )
+                if cold.success or cold.residual < res.residual:
+                    res = cold
+            op = res.operating_point
+            records.append(
+                (
+                    flat,
+                    "ok" if res.success else "failed",
+                    "" if res.success else res.message,
+                    np.asarray(op.x),
+                    np.asarray(op.u),
+                    np.asarray(op.y),
+                    float(res.residual),
+                    int(res.iterations),
+                )
+            )
+            if res.success:
+                prev = res
+        except FlightsymError as exc:
+            records.append((flat, "error", f"{type(exc).__name__}: {exc}", None, None, None, math.nan, 0))
+        if on_point is not None:
+            on_point()
+    return records
+
+
+def _grid_axes(
+    model: Model, condition: str | Callable, grid: Mapping[str, Any], fixed: Mapping[str, Any]
+) -> tuple[list[str], list[np.ndarray], set[str]]:
+    if not isinstance(grid, Mapping) or not grid:
+        raise SpecificationError("sweep needs a non-empty grid {name: values}")
+    cond_args = condition_arguments(condition)
+    names, values, param_axes = [], [], set()
+    for name, vals in grid.items():
+        if name in cond_args:
+            pass
+        elif name in model.parameters:
+            param_axes.add(name)
+        else:
+            raise UnknownSignalError(
+                name, "grid axis (condition argument or parameter)", tuple(cond_args) + model.parameters.names
+            )
+        if name in fixed:
+            raise SpecificationError(f"{name!r} is both a grid axis and a fixed condition argument")
+        arr = np.asarray(vals, dtype=float).reshape(-1)
+        if arr.size == 0:
+            raise SpecificationError(f"grid axis {name!r} has no values")
+        if not np.all(np.isfinite(arr)):
+            raise SpecificationError(f"grid axis {name!r} has non-finite values")
+        names.append(str(name))
+        values.append(arr)
+    return names, values, param_axes
+
+
+def sweep(
+    model: Model,
+    condition: str | Callable = "level",
+    grid: Mapping[str, Sequence[float]] | None = None,
+    *,
+    fixed: Mapping[str, Any] | None = None,
+    roles: Mapping[str, Any] | None = None,
+    parameters: Mapping[str, float] | None = None,
+    executor: Executor | None = None,
+    chunks: int | None = None,
+    progress: bool | None = None,
+    tol: float = DEFAULT_TOL,
+    max_iter: int = 100,
+    method: str = "auto",
+    parallel_threshold: int = 5000,
+):
+    """Trim ``model`` over a grid of condition arguments and parameters.
+
+    Parameters
+    ----------
+    model : Model
+    condition : str or condition function
+    grid : mapping
+        ``{axis: values}``; each axis a condition argument (``speed``, ``altitude``...) or a parameter.
+    fixed : mapping, optional
+        Condition arguments held constant over the grid.
+    roles, parameters : mappings, optional
+        Role overrides and constant parameter overrides.
+    executor : concurrent.futures.Executor, optional
+        Where to run chunks (default: serial below ``parallel_threshold`` points, else a process pool).
+    chunks : int, optional
+        Number of contiguous chunks for parallel runs (default: 4 per CPU).
+    progress : bool, optional
+        Show a tqdm progress bar (default: for sweeps of 200 points or more when stderr is a terminal).
+    tol, max_iter, method
+        As for :func:`~flightsym.trim.trim`.
+
+    Returns
+    -------
+    xarray.Dataset
+    """
+    import xarray as xr
+
+    fixed = dict(fixed or {})
+    parameters = dict(parameters or {})
+    names, axes, param_axes = _grid_axes(model, condition, grid or {}, fixed)
+    shape = tuple(a.size for a in axes)
+    order = snake_order(shape)
+    tasks = []
+    for idx in order:
+        args, params = {}, {}
+        for name, a, i in zip(names, axes, idx, strict=True):
+            (params if name in param_axes else args)[name] = float(a[i])
+        tasks.append((int(np.ravel_multi_index(idx, shape)), args, params))
+    npts = len(tasks)
+    if progress is None:
+        import sys
+
+        progress = npts >= 200 and sys.stderr.isatty()
+    bar = None
+    if progress:
+        from tqdm.auto import tqdm
+
+        bar = tqdm(total=npts, desc=f"trim sweep {model.name}", unit="pt")
+
+    common = (roles, fixed, parameters, tol, max_iter, method)
+    records: list = []
+    own_pool = None
+    try:
+        if executor is None and npts < parallel_threshold:
+            records = _solve_chunk(
+                model, condition, tasks, *common, on_point=(bar.update if bar is not None else None)
+            )
+        else:
+            if executor is None:
+                own_pool = executor = ProcessPoolExecutor(max_workers=os.cpu_count() or 1)
+            n_chunks = max(1, min(npts, chunks or 4 * (os.cpu_count() or 1)))
+            bounds = np.linspace(0, npts, n_chunks + 1).astype(int)
+            futures = [
+                executor.submit(_solve_chunk, model, condition, tasks[a:b], *common)
+                for a, b in zip(bounds[:-1], bounds[1:], strict=True)
+                if b > a
+            ]
+            for fut in futures:
+                part = fut.result()
+                records.extend(part)
+                if bar is not None:
+                    bar.update(len(part))
+    finally:
+        if bar is not None:
+            bar.close()
+        if own_pool is not None:
+            own_pool.shutdown()
+
+    status = np.full(npts, "error", dtype=object)
+    message = np.full(npts, "", dtype=object)
+    residual = np.full(npts, np.nan)
+    iterations = np.zeros(npts, dtype=int)
+    groups = {"states": model.states, "inputs": model.inputs, "outputs": model.outputs}
+    data = {k: np.full((npts, len(g)), np.nan) for k, g in groups.items()}
+    for flat, st, msg, x, u, y, res, it in records:
+        status[flat], message[flat], residual[flat], iterations[flat] = st, msg, res, it
+        if st == "ok":
+            for k, arr in (("states", x), ("inputs", u), ("outputs", y)):
+                data[k][flat] = arr
+    dims = tuple(names)
+    data_vars: dict[str, Any] = {}
+    for kind, group in groups.items():
+        for i, sig in enumerate(group):
+            key = sig.name if sig.name not in names else f"{sig.name}_{kind[:-1]}"
+            data_vars[key] = (
+                dims,
+                data[kind][:, i].reshape(shape),
+                {"units": sig.unit, "kind": kind[:-1], "description": sig.description},
+            )
+    data_vars["success"] = (dims, (status == "ok").reshape(shape))
+    data_vars["status"] = (dims, status.astype(str).reshape(shape))
+    data_vars["residual"] = (dims, residual.reshape(shape), {"description": "max |trim-equation residual|"})
+    data_vars["iterations"] = (dims, iterations.reshape(shape))
+    data_vars["message"] = (dims, message.astype(str).reshape(shape))
+    units = model.units()
+    coords = {
+        n: (n, a, {"units": units.get(n, ""), "kind": "parameter" if n in param_axes else "argument"})
+        for n, a in zip(names, axes, strict=True)
+    }
+    attrs = {
+        "model": model.name,
+        "condition": condition if isinstance(condition, str) else getattr(condition, "__name__", "custom"),
+        "fixed": str({k: v for k, v in fixed.items()}),
+        "parameters": str(parameters),
+        "points": npts,
+        "succeeded": int(np.sum(status == "ok")),
+    }
+    return xr.Dataset(data_vars, coords=coords, attrs=attrs)
