@@ -62,7 +62,9 @@ class ModelSymbols:
     """The CasADi symbols and expressions a model was built from (for analyses that differentiate).
 
     ``F`` is the implicit residual in terms of ``xdot``; ``f``, ``h`` and ``aux`` are explicit (any
-    dependence on ``xdot`` has been eliminated).  ``E = ∂F/∂xdot``.
+    dependence on ``xdot`` has been eliminated).  ``E = ∂F/∂xdot``.  ``aux_implicit`` holds the
+    auxiliary signals *before* elimination, so that partial derivatives with respect to state derivatives
+    (the aerodynamic-inertia derivatives Z_α̇, M_α̇ of eqs. 2.120-2.121) can be taken.
     """
 
     xdot: ca.SX
@@ -77,6 +79,7 @@ class ModelSymbols:
     h: ca.SX
     aux: ca.SX
     E: ca.SX
+    aux_implicit: ca.SX
 
     def __reduce__(self):
         # SX graphs pickle only as a whole (shared symbols must stay shared), so serialize all fields at once.
@@ -108,7 +111,7 @@ class FrozenMapping(Mapping):
         return f"FrozenMapping({self._data!r})"
 
 
-_SYMBOL_FIELDS = ("xdot", "x", "u", "nu", "w", "p", "t", "F", "f", "h", "aux", "E")
+_SYMBOL_FIELDS = ("xdot", "x", "u", "nu", "w", "p", "t", "F", "f", "h", "aux", "E", "aux_implicit")
 
 
 def _unpack_symbols(data: str) -> ModelSymbols:
@@ -397,7 +400,7 @@ class ModelBuilder:
         b._xdot = {s.name: S.xdot[i] for i, s in enumerate(model.states.signals)}
         for i, s in enumerate(model.states.signals):
             b._equations[s.name] = ("implicit", S.F[i]) if model.implicit else ("explicit", S.f[i])
-        for kind, expr in (("outputs", S.h), ("auxiliaries", S.aux)):
+        for kind, expr in (("outputs", S.h), ("auxiliaries", S.aux_implicit)):
             group = model.group(kind)
             b._signals[kind] = list(group.signals)
             b._exprs[kind] = {s.name: expr[i] for i, s in enumerate(group.signals)}
@@ -655,9 +658,12 @@ class ModelBuilder:
         a_exprs = list(self._exprs["auxiliaries"].values())
         aux = ca.vertcat(*a_exprs) if a_exprs else ca.SX(0, 1)
         self._check_free(aux, allowed_core, "auxiliary signals")
+        aux_implicit = aux
         aux = ca.substitute(aux, xdot, f)
 
-        syms = ModelSymbols(xdot=xdot, x=x, u=u, nu=nu, w=w, p=p, t=t, F=F, f=f, h=h, aux=aux, E=E)
+        syms = ModelSymbols(
+            xdot=xdot, x=x, u=u, nu=nu, w=w, p=p, t=t, F=F, f=f, h=h, aux=aux, E=E, aux_implicit=aux_implicit
+        )
         names_in = {"xdot": "xdot", "x": "x", "u": "u", "nu": "nu", "w": "w", "p": "p", "t": "t"}
         fns = ModelFunctions(
             F=ca.Function(

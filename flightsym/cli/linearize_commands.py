@@ -145,7 +145,6 @@ def register_derivatives(sub: Any) -> None:
                     "axes": sd.axes,
                     "units": sd.units,
                     "alpha_ref": sd.alpha_ref,
-                    "quasi_steady": sd.quasi_steady,
                     "notes": list(sd.notes),
                     "operating_point": sd.operating_point.as_dict(),
                 }

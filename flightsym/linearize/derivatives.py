@@ -12,10 +12,7 @@ The model publishes body-axis aerodynamic (or total external) force and moment a
 The dimensional derivatives (eq. 2.122, e.g. ``X_u = ∂X/∂u``) are exact CasADi partial derivatives of
 those signals at the point, holding every other state, input and state derivative fixed.  Aerodynamic
 inertia terms (``Z_alphadot``, ``M_alphadot``, ``*_udot``, ``*_betadot``) need the signals *before* the state
-derivatives were eliminated: they are read from ``model.symbols.aux_implicit`` when the model core provides
-it, else from ``model.metadata["auxiliaries_implicit"]`` (``{name: SX expression in the derivative
-symbols}``).  Without either, the derivatives are *quasi-steady* totals and the rate terms are not reported
-(``StabilityDerivatives.quasi_steady`` is True).
+derivatives were eliminated: they are read from ``model.symbols.aux_implicit``.
 
 Axes: ``"body"`` as published; ``"stability"`` rotates forces, moments and body rates by the reference
 angle of attack ``α_e`` about y (``x_s = cos α_e x_b + sin α_e z_b``), so that ``p, r`` are stability-axis
@@ -30,7 +27,6 @@ and ``CX_u, CZ_alpha, Cm_q, Cl_beta, Cn_r, CL_alpha`` ...
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -64,8 +60,6 @@ class StabilityDerivatives:
     axes : {"stability", "body"}
     alpha_ref : float
         Reference angle of attack of the stability axes [rad] (0 for body axes).
-    quasi_steady : bool
-        True when the model did not provide the un-eliminated force signals (no rate derivatives).
     operating_point : OperatingPoint
     """
 
@@ -73,7 +67,6 @@ class StabilityDerivatives:
     units: dict[str, str]
     axes: str
     alpha_ref: float
-    quasi_steady: bool
     operating_point: OperatingPoint = field(repr=False)
     notes: tuple[str, ...] = ()
 
@@ -85,31 +78,15 @@ class StabilityDerivatives:
         return self.derivatives[name]
 
     def as_dict(self) -> dict[str, Any]:
-        """JSON-ready: ``derivatives, units, axes, alpha_ref, quasi_steady, operating_point, notes``."""
+        """JSON-ready: ``derivatives, units, axes, alpha_ref, operating_point, notes``."""
         return {
             "derivatives": dict(self.derivatives),
             "units": dict(self.units),
             "axes": self.axes,
             "alpha_ref": self.alpha_ref,
-            "quasi_steady": self.quasi_steady,
             "operating_point": self.operating_point.as_dict(),
             "notes": list(self.notes),
         }
-
-
-def _raw_aux(model: Model) -> tuple[ca.SX, bool]:
-    """The auxiliary expressions with state-derivative symbols kept, and whether they were available."""
-    S = model.symbols
-    raw = getattr(S, "aux_implicit", None)
-    if raw is not None:
-        return raw, True
-    meta = model.metadata.get("auxiliaries_implicit")
-    if isinstance(meta, Mapping):
-        rows = []
-        for i, name in enumerate(model.auxiliaries.names):
-            rows.append(meta[name] if name in meta else S.aux[i])
-        return ca.vertcat(*rows), True
-    return S.aux, False
 
 
 def stability_derivatives(
@@ -145,7 +122,7 @@ def stability_derivatives(
     for r in needed:
         if roles[r] not in model.states:
             raise SpecificationError(f"{model.name}: role {r!r} -> {roles[r]!r} must name a state")
-    raw, have_raw = _raw_aux(model)
+    raw = S.aux_implicit
     Fvec = ca.vertcat(*[raw[aux_names.index(n)] for n in force_names])
     var_syms, var_names, var_units, var_kind = [], [], [], []
     for role, short in _MOTION:
@@ -154,13 +131,12 @@ def stability_derivatives(
         var_names.append(short)
         var_units.append(model.states[roles[role]].unit)
         var_kind.append(role)
-    if have_raw:
-        for role, short in _RATES:
-            i = model.states.index(roles[role])
-            var_syms.append(S.xdot[i])
-            var_names.append(short)
-            var_units.append(f"{model.states[roles[role]].unit}/s")
-            var_kind.append(short)
+    for role, short in _RATES:
+        i = model.states.index(roles[role])
+        var_syms.append(S.xdot[i])
+        var_names.append(short)
+        var_units.append(f"{model.states[roles[role]].unit}/s")
+        var_kind.append(short)
     for role, short in _CONTROLS:
         if role in roles:
             j = model.inputs.index(roles[role])
@@ -203,11 +179,6 @@ def stability_derivatives(
             out[key] = float(J[a, k])
             units[key] = f"{units_f[a]}/({var_units[k]})"
     notes = []
-    if not have_raw:
-        notes.append(
-            "quasi-steady: the model provides no un-eliminated force signals, so the partial "
-            "derivatives include the state-derivative dependence and rate derivatives are omitted"
-        )
     geom = {g: roles.get(g) for g in ("S", "cbar", "b")}
     qbar_name = roles.get("qbar", "qbar")
     params = op.parameters
@@ -242,7 +213,6 @@ def stability_derivatives(
         units=units,
         axes=axes,
         alpha_ref=alpha_e,
-        quasi_steady=not have_raw,
         operating_point=op,
         notes=tuple(notes),
     )

@@ -136,7 +136,6 @@ def build_aircraft(name: str = "fixture_aircraft") -> Model:
     b.output("qbar", qbar, "lbf/ft^2", "dynamic pressure")
     b.output("gamma", th - al, "rad", "flight-path angle (wings level)")
     b.output("az", Z / m, "ft/s^2", "aerodynamic acceleration, body z")
-    b.metadata["auxiliaries_implicit"] = raw
     b.metadata["roles"] = {
         "speed": "V",
         "alpha": "alpha",

@@ -45,7 +45,7 @@ def test_nondimensional_recovered_exactly(aircraft, aircraft_trim):
         ("CY_dR", c["CYdr"]),
     ):
         assert d[key] == pytest.approx(want, abs=TOL), key
-    assert sd.units["Cm_q"] == "1" and sd.axes == "body" and not sd.quasi_steady
+    assert sd.units["Cm_q"] == "1" and sd.axes == "body"
 
 
 def test_dimensional_stability_axes(aircraft, aircraft_trim):
