@@ -1,46 +1,92 @@
-"""``flightsym demo``: the main job, end to end on a bundled model."""
+"""``flightsym demo``: the main job, end to end on the bundled F-16.
+
+Trim the Stevens & Lewis F-16 in straight and level flight at 502 ft/s at sea level (xcg = 0.35), linearize it
+exactly, split the linear model into its longitudinal and lateral-directional parts and identify the modes.
+"""
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
 from flightsym import library
-from flightsym.cli.format import print_table
-from flightsym.simulate import simulate
+from flightsym.cli.format import format_table
+from flightsym.linearize import linearize, modal_analysis, partition
+from flightsym.trim import trim
 
-__all__ = ["run"]
+__all__ = ["run", "DEMO_CONDITION"]
+
+#: The demo flight condition (Stevens, Lewis & Johnson, 3rd ed., Table 3.6-3).
+DEMO_CONDITION = {"speed": 502.0, "altitude": 0.0}
+
+
+def _matrix_table(name: str, M: np.ndarray, rows: tuple[str, ...], cols: tuple[str, ...]) -> str:
+    body = [[r, *(f"{v: .4g}" for v in M[i])] for i, r in enumerate(rows)]
+    return f"{name}:\n" + format_table(["", *cols], body)
 
 
 def run(*, json_output: bool = False) -> int:
-    """Torque-free tumbling of an asymmetric rigid body: integrate and check the conserved quantities."""
-    model = library.load_model("rigid_body").with_parameters(Jxx=100.0, Jyy=150.0, Jzz=220.0, Jxz=-5.0)
-    x0 = dict.fromkeys(model.states.names, 0.0)
-    x0.update(P=0.4, Q=0.02, R=-0.3, q4=1.0)
-    t = np.linspace(0.0, 100.0, 201)
-    traj = simulate(model, x0, None, t)
-    H = np.linalg.norm(np.column_stack([traj["Hx"], traj["Hy"], traj["Hz"]]), axis=1)
-    T = traj["T_rot"]
-    drift_H = float(np.max(np.abs(H - H[0])) / H[0])
-    drift_T = float(np.max(np.abs(T - T[0])) / T[0])
+    """Trim, linearize and print the F-16 at the demo condition; returns the exit status."""
+    model = library.load_model("f16")
+    result = trim(model, "level", parameters={"xcg": 0.35}, **DEMO_CONDITION)
+    lin = linearize(model, result)
+    split = partition(lin)
+    modes = modal_analysis(lin)
     if json_output:
         from flightsym.cli.commands import emit_json
 
         emit_json(
             {
                 "model": model.name,
-                "t_final": float(t[-1]),
-                "final_state": traj.final_state,
-                "angular_momentum_drift": drift_H,
-                "energy_drift": drift_T,
+                "condition": "level",
+                "arguments": DEMO_CONDITION,
+                "trim": {"states": result.states, "inputs": result.inputs, "residual": result.residual},
+                "longitudinal": {
+                    "states": list(split.longitudinal.states),
+                    "inputs": list(split.longitudinal.inputs),
+                    "A": split.longitudinal.A.tolist(),
+                    "B": split.longitudinal.B.tolist(),
+                },
+                "lateral": {
+                    "states": list(split.lateral.states),
+                    "inputs": list(split.lateral.inputs),
+                    "A": split.lateral.A.tolist(),
+                    "B": split.lateral.B.tolist(),
+                },
+                "coupling": split.coupling,
+                "modes": [m.as_dict() for m in modes.modes],
             }
         )
         return 0
-    print(f"flightsym demo: torque-free rigid body ({model.name}), J = diag(100, 150, 220), Jxz = -5 kg m^2")
-    rows = [
-        [f"{ti:.0f}", *(traj[n][i] for n in ("P", "Q", "R", "q1", "q2", "q3", "q4"))]
-        for i, ti in enumerate(t)
-        if i % 40 == 0
-    ]
-    print_table(["t [s]", "P", "Q", "R", "q1", "q2", "q3", "q4"], rows)
-    print(f"relative drift over 100 s: |H| {drift_H:.2e}, rotational energy {drift_T:.2e}")
+    print("flightsym demo: F-16 (Stevens, Lewis & Johnson, Appendix A), straight and level flight")
+    print(
+        f"trim at VT = {DEMO_CONDITION['speed']:g} ft/s, h = {DEMO_CONDITION['altitude']:g} ft, xcg = 0.35: "
+        f"{'converged' if result.success else 'FAILED'} in {result.iterations} iterations, "
+        f"max |residual| {result.residual:.2e}"
+    )
+    x, u = result.states, result.inputs
+    print(
+        format_table(
+            ["quantity", "value", "unit"],
+            [
+                ["alpha", f"{math.degrees(x['alpha']):.4f}", "deg"],
+                ["theta", f"{math.degrees(x['theta']):.4f}", "deg"],
+                ["throttle", f"{u['throttle']:.4f}", "-"],
+                ["elevator", f"{math.degrees(u['elevator']):.4f}", "deg"],
+                ["power", f"{x['power']:.4f}", "percent"],
+            ],
+        )
+    )
+    for label, sub in (("longitudinal", split.longitudinal), ("lateral-directional", split.lateral)):
+        print()
+        print(_matrix_table(f"{label} A", sub.A, sub.states, sub.states))
+        print(_matrix_table(f"{label} B", sub.B, sub.states, sub.inputs))
+    print(f"\nlargest dropped coupling entry: {split.max_coupling:.3g} (zero for a symmetric trim)")
+    print("\nmodes:")
+    rows = []
+    for m in modes.modes:
+        zeta = "" if math.isnan(m.zeta) else f"{m.zeta:.4f}"
+        rows.append([m.name, f"{m.eigenvalue.real:.5g}", f"{m.eigenvalue.imag:.5g}", f"{m.wn:.4g}", zeta])
+    print(format_table(["mode", "Re", "Im", "wn [rad/s]", "zeta"], rows))
     return 0

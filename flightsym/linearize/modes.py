@@ -167,8 +167,23 @@ def modal_analysis(
 
     lon_osc = [i for i in osc if lon(i) >= lat(i)]
     lat_osc = [i for i in osc if lat(i) > lon(i)]
-    assign(lon_osc, lambda i: share[i]["alpha"] + share[i]["q"], "short period")
-    assign(lon_osc, lambda i: share[i]["speed"] + share[i]["theta"] + share[i]["height"], "phugoid")
+
+    # Two longitudinal pairs: the faster is the short period (classical separation of time scales).  One
+    # pair (e.g. a statically unstable airframe whose short period has split into two real roots): name it
+    # by which states it moves.
+    def short_share(i: int) -> float:
+        return share[i]["alpha"] + share[i]["q"]
+
+    def phugoid_share(i: int) -> float:
+        return share[i]["speed"] + share[i]["theta"] + share[i]["height"]
+
+    if len(lon_osc) >= 2:
+        by_speed = sorted(lon_osc, key=lambda i: abs(lam[i]))
+        names[by_speed[-1]] = "short period"
+        names[by_speed[0]] = "phugoid"
+    elif lon_osc:
+        i = lon_osc[0]
+        names[i] = "short period" if short_share(i) > phugoid_share(i) else "phugoid"
     assign(lat_osc, lambda i: share[i]["beta"] + share[i]["r"], "dutch roll")
     lat_real = [i for i in real if lat(i) > lon(i)]
     lon_real = [i for i in real if lon(i) >= lat(i)]
@@ -186,6 +201,10 @@ def modal_analysis(
             names[i] = "short period (real)"
         elif share[i]["speed"] + share[i]["theta"] > 0.5:
             names[i] = "phugoid (real)"
+
+    for i, l in keep:
+        if i not in names and abs(l) <= tol:
+            names[i] = f"integrator ({states[int(np.argmax(P[:, i]))]})"
 
     modes = []
     for i, l in keep:
