@@ -60,13 +60,17 @@ def run(quick: bool = False) -> list[dict]:
 
         ix = [model.states.index(n) for n in model.states.names if n in spec.fixed]
         idx = [model.states.index(n) for n in model.states.names if n not in spec.ignore]
-        iu: list[int] = []
-        sys_ = control.NonlinearIOSystem(
-            lambda _t, x, u, _p: model.state_derivative(x, u, p=p),
-            None,
+        # The peer gets flightsym's compiled numeric f directly (no validation overhead) and no outputs, so
+        # that only the 11 derivative equations constrain its 11 free states and inputs.
+        f_num = model.functions.f
+        pv = model.parameter_vector(p)
+        no_nu = np.zeros(len(model.disturbances))
+        sys_ = control.nlsys(
+            lambda t, x, u, _p: np.asarray(f_num(x, u, no_nu, pv, t), dtype=float).ravel(),
+            lambda t, x, u, _p: np.zeros(0),
             states=model.nx,
             inputs=model.nu,
-            outputs=model.nx,
+            outputs=0,
         )
         x0 = np.array(cold.x)
         x0[model.states.index("VT")] = 510.0
@@ -75,9 +79,7 @@ def run(quick: bool = False) -> list[dict]:
         dx0[model.states.index("north")] = 510.0
 
         def peer():
-            return control.find_operating_point(
-                sys_, x0, u0, ix=ix, iu=iu, idx=idx, dx0=dx0, return_result=True
-            )
+            return control.find_operating_point(sys_, x0, u0, ix=ix, idx=idx, dx0=dx0, return_result=True)
 
         res = peer()
         peer_s = _best(peer, max(2, reps // 10))
