@@ -75,25 +75,49 @@ def _names() -> list[str]:
     return sorted(p.name for p in root.iterdir() if (p / "model.py").is_file() and not p.name.startswith("_"))
 
 
+#: Prefix of the names of JSBSim aircraft (``"jsbsim:c172x"``), built by :mod:`flightsym.io.jsbsim`.
+JSBSIM_PREFIX = "jsbsim:"
+
+
+def _jsbsim_infos() -> list[ModelInfo]:
+    # names only (a directory listing, no parsing) so that `flightsym models` stays fast
+    from flightsym.io.jsbsim import aircraft_path, jsbsim_aircraft_names
+
+    summary = "JSBSim aircraft imported from its XML (FCS bypassed; surfaces and thrust are inputs)"
+    return [ModelInfo(JSBSIM_PREFIX + n, summary, aircraft_path(n)) for n in jsbsim_aircraft_names()]
+
+
 def list_models() -> list[ModelInfo]:
-    """Every bundled model with its one-line summary."""
+    """Every bundled model with its one-line summary (plus JSBSim's aircraft when ``jsbsim`` is installed)."""
     out = []
     for name in _names():
         mod = _module(name)
         out.append(ModelInfo(name, str(getattr(mod, "SUMMARY", "")), models_directory() / name))
-    return out
+    return out + _jsbsim_infos()
 
 
 def model_info(name: str) -> ModelInfo:
     """The :class:`ModelInfo` of one bundled model."""
+    if isinstance(name, str) and name.startswith(JSBSIM_PREFIX):
+        from flightsym.io.jsbsim import aircraft_path
+
+        path = aircraft_path(name[len(JSBSIM_PREFIX) :])
+        return ModelInfo(name, "JSBSim aircraft imported from its XML (FCS bypassed)", path)
     mod = _module(name)
     return ModelInfo(name, str(getattr(mod, "SUMMARY", "")), models_directory() / name)
 
 
 def load_model(name: str, **options: Any) -> Model:
-    """Build a bundled model by name, e.g. ``load_model("f16")``; ``options`` go to its builder."""
+    """Build a bundled model by name, e.g. ``load_model("f16")``; ``options`` go to its builder.
+
+    ``"jsbsim:<aircraft>"`` builds a JSBSim aircraft (:func:`flightsym.io.jsbsim.load_jsbsim_model`).
+    """
     if not isinstance(name, str) or not name:
         raise ModelNotFoundError(f"a model name must be a non-empty string, got {name!r}")
+    if name.startswith(JSBSIM_PREFIX):  # flightsym.io sits below this layer (beside assemble)
+        from flightsym.io.jsbsim import load_jsbsim_model
+
+        return load_jsbsim_model(name[len(JSBSIM_PREFIX) :], **options)
     mod = _module(name)
     try:
         return mod.build(**options)

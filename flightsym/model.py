@@ -202,8 +202,12 @@ class Model:
             out.update(self.group(kind).units)
         return out
 
-    def with_parameters(self, **defaults: float) -> Model:
-        """A copy whose parameter defaults are changed (no symbolic rebuild)."""
+    def with_parameters(self, *, sources: Mapping[str, str] | None = None, **defaults: float) -> Model:
+        """A copy whose parameter defaults (and optionally their documented sources) are changed.
+
+        No symbolic rebuild happens: parameters are inputs of the compiled functions.  ``sources`` maps
+        parameter names to the new ``source`` text of each.
+        """
         sigs = list(self.parameters.signals)
         for name, value in defaults.items():
             i = self.parameters.index(name)
@@ -211,9 +215,19 @@ class Model:
             if not math.isfinite(v):
                 raise ModelDefinitionError(f"parameter {name!r}: value {value} is not finite")
             sigs[i] = replace(sigs[i], default=v)
+        for name, text in (sources or {}).items():
+            i = self.parameters.index(name)
+            sigs[i] = replace(sigs[i], source=str(text))
         new = replace(self, parameters=SignalGroup("parameters", tuple(sigs)))
         new.check_parameters(new.parameters.defaults)
         return new
+
+    def with_metadata(self, *, description: str | None = None, **metadata: Any) -> Model:
+        """A copy with an updated description and extra (or replaced) metadata entries."""
+        meta = {**dict(self.metadata), **metadata}
+        return replace(
+            self, description=self.description if description is None else description, metadata=meta
+        )
 
     def check_parameters(self, values: np.ndarray) -> None:
         """Run the model's physical-validity checks (e.g. inertia) on parameter values in declared order."""

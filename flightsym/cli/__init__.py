@@ -14,6 +14,8 @@ from collections.abc import Sequence
 from flightsym._version import __version__
 from flightsym.cli import commands
 from flightsym.cli.linearize_commands import register_derivatives, register_linearize, register_modes
+from flightsym.cli.regress_commands import register_regress
+from flightsym.cli.simulate_commands import register_simulate
 from flightsym.cli.trim_commands import register_sweep, register_trim
 from flightsym.errors import FlightsymError
 
@@ -38,6 +40,8 @@ SUBCOMMANDS = (
     register_linearize,
     register_derivatives,
     register_modes,
+    register_simulate,
+    register_regress,
     commands.register_demo,
 )
 

@@ -45,7 +45,9 @@ def weight_matrix(
     if weights is None:
         weights = {}
     if not isinstance(weights, Mapping):
-        raise SpecificationError(f"{what} weights must be a mapping {{name: weight}}, got {type(weights).__name__}")
+        raise SpecificationError(
+            f"{what} weights must be a mapping {{name: weight}}, got {type(weights).__name__}"
+        )
     names = tuple(names)
     for key in weights:
         if key not in names:
@@ -112,7 +114,9 @@ class LoopMargins:
         }
 
 
-def loop_margins(A: np.ndarray, B: np.ndarray, K: np.ndarray, inputs: Sequence[str]) -> dict[str, LoopMargins]:
+def loop_margins(
+    A: np.ndarray, B: np.ndarray, K: np.ndarray, inputs: Sequence[str]
+) -> dict[str, LoopMargins]:
     """Margins at each plant input of the state-feedback loop ``u = -K x`` around ``dx/dt = A x + B u``.
 
     The loop broken at input ``i`` is ``L_i(s) = K_i (sI - A + Σ_{j≠i} B_j K_j)⁻¹ B_i`` (negative feedback),
@@ -127,9 +131,20 @@ def loop_margins(A: np.ndarray, B: np.ndarray, K: np.ndarray, inputs: Sequence[s
         if not np.any(K[i]):
             out[name] = LoopMargins(name, math.inf, math.inf, math.inf, math.nan, math.nan)
             continue
-        gm, pm, sm, wpc, wgc, _ = control.stability_margins(L)
-        out[name] = LoopMargins(name, float(gm), float(pm), float(sm), float(wpc), float(wgc))
+        gm, pm, _, wpc, wgc, _ = control.stability_margins(L)
+        out[name] = LoopMargins(name, float(gm), float(pm), _vector_margin(L, Ai), float(wpc), float(wgc))
     return out
+
+
+def _vector_margin(L: Any, A: np.ndarray) -> float:
+    """``min_ω |1 + L(jω)|`` on a dense logarithmic grid spanning the loop's pole magnitudes."""
+    mags = np.abs(np.linalg.eigvals(A)) if A.size else np.array([1.0])
+    mags = mags[mags > 0]
+    lo = max(float(mags.min()) if mags.size else 1.0, 1e-6) / 1e3
+    hi = (float(mags.max()) if mags.size else 1.0) * 1e3
+    w = np.logspace(np.log10(lo), np.log10(hi), 4000)
+    resp = np.asarray(L(1j * w), dtype=complex).reshape(-1)
+    return float(np.min(np.abs(1.0 + resp)))
 
 
 def settling_time(t: np.ndarray, e: np.ndarray, fraction: float = 0.02) -> float:

@@ -107,7 +107,9 @@ class Tolerance:
             return self
         unknown = set(override) - {"rtol", "atol"}
         if unknown:
-            raise BaselineError(f"tolerance override has unknown key(s) {sorted(unknown)}; expected rtol, atol")
+            raise BaselineError(
+                f"tolerance override has unknown key(s) {sorted(unknown)}; expected rtol, atol"
+            )
         return Tolerance(override.get("rtol", self.rtol), override.get("atol", self.atol))
 
     def as_dict(self) -> dict[str, float]:
@@ -283,6 +285,9 @@ def atomic_write_text(path: str | os.PathLike, text: str) -> None:
         raise BaselineError(f"cannot write {path}: directory {directory} does not exist")
     fd, tmp = tempfile.mkstemp(dir=str(directory), prefix=f".{path.name}.", suffix=".tmp")
     try:
+        # mkstemp creates the file 0600; give it the mode an ordinary open() would (or the replaced file's).
+        mode = path.stat().st_mode & 0o777 if path.exists() else 0o666 & ~_umask()
+        os.chmod(tmp, mode)
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
             fh.write(text)
             fh.flush()
@@ -292,6 +297,12 @@ def atomic_write_text(path: str | os.PathLike, text: str) -> None:
         if os.path.exists(tmp):
             os.unlink(tmp)
         raise
+
+
+def _umask() -> int:
+    current = os.umask(0o022)
+    os.umask(current)
+    return current
 
 
 def _finite_or_none(o: Any) -> Any:

@@ -27,12 +27,19 @@ def _num(v: Any) -> float | None:
     return v if math.isfinite(v) else None
 
 
-def point_id(model: str, condition: str, arguments: Mapping[str, Any], parameters: Mapping[str, Any],
-             axes: str = "stability") -> str:
+def point_id(
+    model: str,
+    condition: str,
+    arguments: Mapping[str, Any],
+    parameters: Mapping[str, Any],
+    axes: str = "stability",
+) -> str:
     """Stable identifier ``model/condition/arg=v,...[/param=v,...][/axes=body]`` of a point."""
 
     def join(d: Mapping[str, Any]) -> str:
-        return ",".join(f"{k}={v:g}" if isinstance(v, (int, float)) else f"{k}={v}" for k, v in sorted(d.items()))
+        return ",".join(
+            f"{k}={v:g}" if isinstance(v, (int, float)) else f"{k}={v}" for k, v in sorted(d.items())
+        )
 
     parts = [model, condition, join(arguments) or "-"]
     if parameters:
@@ -76,7 +83,9 @@ class PointSpec:
         qs = tuple(self.quantities)
         bad = [q for q in qs if q not in QUANTITIES]
         if bad or not qs:
-            raise SpecificationError(f"quantities {bad or '[]'}: expected a non-empty subset of {list(QUANTITIES)}")
+            raise SpecificationError(
+                f"quantities {bad or '[]'}: expected a non-empty subset of {list(QUANTITIES)}"
+            )
         object.__setattr__(self, "quantities", tuple(q for q in QUANTITIES if q in qs))
         if self.axes not in ("stability", "body"):
             raise SpecificationError(f"axes must be 'stability' or 'body', got {self.axes!r}")
@@ -167,13 +176,13 @@ def compute_point(spec: PointSpec) -> dict[str, Any]:
         "model": spec.model,
         "model_name": model.name,
         "condition": spec.condition,
-        "arguments": {k: (v if isinstance(v, str) else float(v)) for k, v in spec.arguments.items()},
+        "arguments": {k: (v if isinstance(v, (str, int)) else float(v)) for k, v in spec.arguments.items()},
         "parameters": dict(spec.parameters),
         "axes": spec.axes,
         "quantities": quantities,
         "model_hash": model_hash(model, spec.parameters),
         "flightsym_version": __version__,
-        "operating_point": result.operating_point.as_dict() if hasattr(result, "operating_point") else {},
+        "operating_point": result.operating_point.as_dict(),
         "trim": {"residual": _num(result.residual), "iterations": int(result.iterations)},
     }
     if spec.tolerances:

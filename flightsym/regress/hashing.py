@@ -55,7 +55,10 @@ def model_hash(model: Model, parameters: Mapping[str, float] | None = None) -> s
     h = hashlib.sha256()
     S = model.symbols
     aux_implicit = ca.Function(
-        "aux_implicit", [S.xdot, S.x, S.u, S.nu, S.p, S.t], [S.aux_implicit], ["xdot", "x", "u", "nu", "p", "t"],
+        "aux_implicit",
+        [S.xdot, S.x, S.u, S.nu, S.p, S.t],
+        [S.aux_implicit],
+        ["xdot", "x", "u", "nu", "p", "t"],
         ["aux_implicit"],
     )
     fns = model.functions

@@ -217,3 +217,14 @@ def test_require_units_rejects_mixed_unit_systems():
         b.require_units(EARTH_US)
     with pytest.raises(UnitSystemError, match="declare the model's unit_system"):
         ModelBuilder("none").require_units(EARTH)
+
+
+def test_with_parameters_sources_and_with_metadata():
+    m = spring_model().with_parameters(sources={"k": "bench test 2026"}, k=5.0)
+    assert m.parameters["k"].source == "bench test 2026" and m.parameters["k"].default == 5.0
+    assert m.parameters["m"].source == ""
+    m2 = m.with_metadata(description="renamed", roles={"speed": "v"})
+    assert m2.description == "renamed" and m2.metadata["roles"] == {"speed": "v"}
+    assert "roles" not in m.metadata
+    with pytest.raises(UnknownSignalError):
+        m.with_parameters(sources={"nope": "x"})

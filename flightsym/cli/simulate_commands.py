@@ -1,0 +1,197 @@
+"""The ``flightsym simulate`` subcommand (register with ``register_simulate``).
+
+``flightsym simulate MODEL [--condition NAME [--set ARG=VALUE]...] [--initial NAME=VALUE]...
+[--input NAME=VALUE]... --t-final T [--steps N] [--param NAME=VALUE]... [--method M] [--json]
+[--output FILE.csv|FILE.json]``
+
+* With ``--condition`` the model is trimmed first and the run starts at the trim point with the trim inputs;
+  ``--initial`` then overrides single states of the trim point (a perturbation) and ``--input`` sets inputs
+  to new constant values (a step at t = 0).
+* Without ``--condition`` the initial state is given by ``--initial`` and must name every state (nothing is
+  zero-filled); inputs not given by ``--input`` are held at zero.
+* The time grid is ``steps + 1`` equally spaced samples on ``[0, T]`` [s].
+* ``--json`` prints one object: ``model, condition, t, states, inputs, outputs`` (each ``{name: [values]}``),
+  ``units``, ``initial_state``, ``method``, ``success``.  ``--output`` writes the same object (``.json``) or a
+  CSV with the columns ``t [s]``, ``x.NAME [unit]``, ``u.NAME [unit]``, ``y.NAME [unit]`` (atomically).
+
+Exit status 0 on success, 1 when the trim or the integration failed, 2 on bad arguments.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from flightsym import library
+from flightsym.cli.commands import BadArguments, emit_json, parse_assignments
+from flightsym.cli.format import fmt, print_table
+
+__all__ = ["register_simulate", "simulation_record", "write_simulation"]
+
+EPILOG = """examples:
+  flightsym simulate f16 --condition level --set speed=502 --set altitude=0 --t-final 10
+  flightsym simulate navion --condition level --set speed=176 --initial Q=0.05 --t-final 20 --json
+  flightsym simulate navion --condition level --set speed=176 --input elevator=-0.01 --t-final 30 --output step.csv
+  flightsym simulate rigid_body --initial x=0 --initial y=0 ... --t-final 5      (every state given)
+"""
+
+
+def _named(model: Any, kind: str, arr: np.ndarray) -> dict[str, list[float]]:
+    return {n: arr[:, i].tolist() for i, n in enumerate(model.group(kind).names)}
+
+
+def simulation_record(model: Any, traj: Any, *, condition: str | None) -> dict[str, Any]:
+    """The JSON object of a simulation (module docstring)."""
+    units = model.units()
+    return {
+        "model": model.name,
+        "condition": condition,
+        "success": True,
+        "method": traj.method,
+        "t": traj.t.tolist(),
+        "states": _named(model, "states", traj.x),
+        "inputs": _named(model, "inputs", traj.u),
+        "outputs": _named(model, "outputs", traj.y),
+        "units": {
+            "t": "s",
+            "states": {n: units.get(n, "") for n in model.states.names},
+            "inputs": {n: units.get(n, "") for n in model.inputs.names},
+            "outputs": {s.name: s.unit for s in model.outputs},
+        },
+        "initial_state": model.named("states", traj.x[0]),
+    }
+
+
+def write_simulation(record: dict[str, Any], path: Path) -> None:
+    """Write a :func:`simulation_record` atomically as ``.json`` or ``.csv`` (by suffix)."""
+    from flightsym.regress.baseline import atomic_write_text
+
+    suffix = path.suffix.lower()
+    if suffix == ".json":
+        text = json.dumps(record, allow_nan=False) + "\n"
+    elif suffix == ".csv":
+        u = record["units"]
+        cols = [("t [s]", record["t"])]
+        for key, prefix in (("states", "x"), ("inputs", "u"), ("outputs", "y")):
+            cols += [(f"{prefix}.{n} [{u[key][n]}]", v) for n, v in record[key].items()]
+        buf = io.StringIO()
+        w = csv.writer(buf, lineterminator="\n")
+        w.writerow([c for c, _ in cols])
+        for row in zip(*(v for _, v in cols), strict=True):
+            w.writerow([repr(float(x)) for x in row])
+        text = buf.getvalue()
+    else:
+        raise BadArguments(f"--output {path}: the file name must end in .json or .csv")
+    atomic_write_text(path, text)
+
+
+def _run(args: argparse.Namespace) -> int:
+    from flightsym.simulate import simulate
+
+    if not (math.isfinite(args.t_final) and args.t_final > 0):
+        raise BadArguments(f"--t-final must be a positive number of seconds, got {args.t_final}")
+    if args.steps < 1:
+        raise BadArguments(f"--steps must be at least 1, got {args.steps}")
+    out = Path(args.output) if args.output else None
+    if out is not None and out.suffix.lower() not in (".json", ".csv"):
+        raise BadArguments(f"--output {out}: the file name must end in .json or .csv")
+    if args.set and not args.condition:
+        raise BadArguments("--set needs --condition NAME (the trim condition it parameterizes)")
+    initial = parse_assignments(args.initial, "--initial")
+    inputs = parse_assignments(args.input, "--input")
+    params = parse_assignments(args.param, "--param")
+    model = library.load_model(args.model)
+    for name in params:
+        model.parameters.index(name)
+    for name in initial:
+        model.states.index(name)
+    for name in inputs:
+        model.inputs.index(name)
+    if args.condition:
+        from flightsym.cli.trim_commands import _condition_args
+        from flightsym.trim import trim
+        from flightsym.trim.conditions import condition_function
+
+        condition_function(args.condition)
+        result = trim(
+            model, args.condition, parameters=params or None, **_condition_args(args.condition, args.set)
+        )
+        x0 = {**result.states, **initial}
+        u = {**result.inputs, **inputs}
+    else:
+        if not initial:
+            raise BadArguments(
+                "give --condition NAME (start at a trim point) or --initial NAME=VALUE for every state"
+            )
+        missing = [n for n in model.states.names if n not in initial]
+        if missing:
+            raise BadArguments(f"--initial must give every state without --condition; missing {missing}")
+        x0 = initial
+        u = {**dict.fromkeys(model.inputs.names, 0.0), **inputs}
+    t = np.linspace(0.0, float(args.t_final), args.steps + 1)
+    traj = simulate(model, x0, u if model.nu else None, t, p=params or None, method=args.method)
+    record = simulation_record(model, traj, condition=args.condition)
+    if not np.all(np.isfinite(traj.x)):
+        from flightsym.errors import SimulationError
+
+        raise SimulationError(f"simulation of {model.name} produced non-finite states")
+    if out is not None:
+        write_simulation(record, out)
+        record["output"] = str(out)
+    if args.json:
+        emit_json(record)
+        return 0
+    units = model.units()
+    names = list(model.states.names)
+    every = max(1, len(t) // 10)
+    idx = sorted(set(range(0, len(t), every)) | {len(t) - 1})
+    print(
+        f"simulate {model.name}"
+        + (f" from the {args.condition} trim" if args.condition else " from the given initial state")
+        + f": {len(t)} samples over {t[-1]:g} s ({traj.method}, {1e3 * traj.wall_time:.1f} ms)"
+    )
+    print_table(
+        ["t [s]"] + [f"{n} [{units.get(n, '')}]" for n in names],
+        [[fmt(float(t[i]), 4)] + [fmt(float(traj.x[i, j]), 6) for j in range(len(names))] for i in idx],
+    )
+    if out is not None:
+        print(f"wrote {out}")
+    return 0
+
+
+def register_simulate(sub: Any) -> None:
+    """Add the ``simulate`` subcommand to an argparse subparsers object."""
+    p = sub.add_parser(
+        "simulate",
+        help="simulate a model from a trim point or a given initial state",
+        description="Integrate a bundled model from a trim point (default) or a given initial state.",
+        epilog=EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument("model", help="bundled model name")
+    p.add_argument(
+        "--condition", help="trim condition to start from (level, climb, turn, pullup, roll, spin)"
+    )
+    p.add_argument(
+        "--set", action="append", metavar="ARG=VALUE", help="trim condition argument (model units, rad)"
+    )
+    p.add_argument(
+        "--initial", action="append", metavar="NAME=VALUE", help="initial state (overrides the trim)"
+    )
+    p.add_argument("--input", action="append", metavar="NAME=VALUE", help="constant input value from t = 0")
+    p.add_argument("--t-final", type=float, required=True, metavar="T", help="final time [s]")
+    p.add_argument("--steps", type=int, default=100, metavar="N", help="number of output intervals (100)")
+    p.add_argument("--param", action="append", metavar="NAME=VALUE", help="parameter override")
+    p.add_argument(
+        "--method", default="cvodes", help="integrator: cvodes, cvodes-adams, idas, scipy[-METHOD] (cvodes)"
+    )
+    p.add_argument("--output", metavar="FILE", help="also write the trajectory to FILE (.csv or .json)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(handler=_run)
