@@ -23,9 +23,9 @@ from flightsym import (
 from flightsym._version import __version__
 from flightsym.library import list_models, load_model
 from flightsym.linearize import (
+    Linearizer,
     LinearModel,
     LinearTrajectory,
-    Linearizer,
     linearize,
     modal_analysis,
     stability_derivatives,

@@ -69,7 +69,7 @@ import numpy as np
 from flightsym.assemble import aircraft_wind
 from flightsym.environment import US76_US
 from flightsym.errors import ModelDefinitionError, SpecificationError
-from flightsym.io.xml_functions import FunctionTranslator, JSBSimFormatError, LocatedDocument, parse_xml
+from flightsym.io.xml_functions import FunctionTranslator, LocatedDocument, parse_xml
 from flightsym.model import Model, ModelBuilder
 from flightsym.rigidbody import inertia_tensor
 
@@ -224,7 +224,9 @@ def _convert(doc: LocatedDocument, elem: ET.Element, kind: str) -> float:
         return value
     table = _TO[kind]
     if unit not in table:
-        raise doc.error(elem, f"unit {unit!r} of <{elem.tag}> not supported (expected one of {sorted(table)})")
+        raise doc.error(
+            elem, f"unit {unit!r} of <{elem.tag}> not supported (expected one of {sorted(table)})"
+        )
     return value * table[unit]
 
 
@@ -373,7 +375,9 @@ def read_aircraft(path: str | Path) -> AircraftDefinition:
                 if orient_el is not None
                 else (0.0, 0.0, 0.0)
             )
-            engines.append(Engine(eng.get("file", f"engine {k}"), _triplet(doc, thr.find("location")), orient))
+            engines.append(
+                Engine(eng.get("file", f"engine {k}"), _triplet(doc, thr.find("location")), orient)
+            )
     return AircraftDefinition(
         name=root.get("name", path.stem),
         path=path,
@@ -649,12 +653,18 @@ def aero_model(
             try:
                 value = float(child.get("value", "0"))
             except ValueError:
-                raise doc.error(child, f"property value must be a number, got {child.get('value')!r}") from None
+                raise doc.error(
+                    child, f"property value must be a number, got {child.get('value')!r}"
+                ) from None
             ctx.property_values.setdefault(pname, value)
         elif child.tag == "aero_ref_pt_shift_x":
             rp_shift = child.find("function")
             if rp_shift is None:
                 raise doc.error(child, "<aero_ref_pt_shift_x> needs a <function>")
+
+    # every named function is translated, used or not, so that nothing in the file goes unchecked
+    for fname in list(ctx.named):
+        ctx.function_value(fname)
 
     force_type = moment_type = None
     for elem, name, frame in axes:
@@ -726,8 +736,11 @@ def aero_model(
     r_vec = ca.vertcat(*r)
     forces = F_rp + F_cg
     moments = M_rp + ca.cross(r_vec, F_rp)
-    C_wb = aircraft_wind.C_body_from_wind(alpha, beta).T
-    lift = -ca.mtimes(C_wb, forces)[2]
+    if force_type in ("wind", "stability"):
+        # wind and stability axes share the z axis: the lift is the LIFT sum itself
+        lift = native[2] + native_cg[2]
+    else:
+        lift = -ca.mtimes(aircraft_wind.C_body_from_wind(alpha, beta).T, forces)[2]
 
     base = [n for n in BASE_PROPERTIES if n in ctx.vars]
     order = base + [n for n in ctx.vars if n not in base]
@@ -804,12 +817,25 @@ def build_model(
     s = aircraft_wind.declare_states(b, units="US")
     src = str(defn.path)
     J = defn.inertia
-    mass = b.parameter("mass", defn.weight / SLUG_TO_LB, "slug", "total mass (empty+point masses+fuel)", source=src)
+    mass = b.parameter(
+        "mass", defn.weight / SLUG_TO_LB, "slug", "total mass (empty+point masses+fuel)", source=src
+    )
     g = b.parameter("g", SLUG_TO_LB, "ft/s^2", "gravitational acceleration (JSBSim standard gravity)")
     Jp = {}
-    for key, (i, j) in {"Jxx": (0, 0), "Jyy": (1, 1), "Jzz": (2, 2), "Jxy": (0, 1), "Jxz": (0, 2), "Jyz": (1, 2)}.items():
+    for key, (i, j) in {
+        "Jxx": (0, 0),
+        "Jyy": (1, 1),
+        "Jzz": (2, 2),
+        "Jxy": (0, 1),
+        "Jxz": (0, 2),
+        "Jyz": (1, 2),
+    }.items():
         Jp[key] = b.parameter(
-            key, float(J[i, j]), "slug*ft^2", f"inertia tensor entry ({i + 1},{j + 1}) about the CG", source=src
+            key,
+            float(J[i, j]),
+            "slug*ft^2",
+            f"inertia tensor entry ({i + 1},{j + 1}) about the CG",
+            source=src,
         )
     terrain = b.parameter("terrain_elevation", 0.0, "ft", "terrain elevation above sea level (for h_agl)")
 
@@ -860,7 +886,9 @@ def build_model(
     thrust_sig: dict[str, Any] = {}
     if defn.engines:
         if thrust_function is not None:
-            throttle = b.input("throttle", "1", "throttle setting (user thrust function)", lower=0.0, upper=1.0)
+            throttle = b.input(
+                "throttle", "1", "throttle setting (user thrust function)", lower=0.0, upper=1.0
+            )
             signals = {"VT": s.VT, "altitude": s.altitude, "rho": rho, "mach": s.VT / a, "qbar": qbar}
             per = [thrust_function(throttle, signals)] * len(defn.engines)
             thrust_sig["throttle"] = "throttle"
@@ -899,7 +927,9 @@ def build_model(
     for k, (axis, unit) in enumerate((("fbx", "lbf"), ("fby", "lbf"), ("fbz", "lbf"))):
         b.auxiliary(f"{axis}_aero", F_aero[k], unit, f"aerodynamic force, JSBSim forces/{axis}-aero-lbs")
     for k, axis in enumerate(("l", "m", "n")):
-        b.auxiliary(f"{axis}_aero", M_aero[k], "lbf*ft", f"aerodynamic moment about the CG, moments/{axis}-aero-lbsft")
+        b.auxiliary(
+            f"{axis}_aero", M_aero[k], "lbf*ft", f"aerodynamic moment about the CG, moments/{axis}-aero-lbsft"
+        )
     b.auxiliary("rho", rho, "slug/ft^3", "air density (US76)")
 
     roles = {

@@ -29,8 +29,8 @@ Angles are whatever the properties carry (JSBSim mixes ``-rad`` and ``-deg`` pro
 from __future__ import annotations
 
 import math
-import xml.parsers.expat
 import xml.etree.ElementTree as ET
+import xml.parsers.expat
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path

@@ -251,7 +251,10 @@ def sweep(
     data_vars: dict[str, Any] = {}
     for kind, group in groups.items():
         for i, sig in enumerate(group):
-            key = sig.name if sig.name not in names else f"{sig.name}_{kind[:-1]}"
+            # States and inputs keep their names; an output (or any signal) whose name is already taken
+            # by a coordinate or an earlier variable (the F-16's output VT echoes its state VT) gets a
+            # "_<kind>" suffix, so no column silently overwrites another.
+            key = sig.name if sig.name not in names and sig.name not in data_vars else f"{sig.name}_{kind[:-1]}"
             data_vars[key] = (
                 dims,
                 data[kind][:, i].reshape(shape),

@@ -17,8 +17,11 @@ from flightsym.cli import SUBCOMMANDS, build_parser, main
 F16 = ["f16", "--condition", "level", "--set", "speed=502", "--set", "altitude=0"]
 NAVION = ["navion", "--condition", "level", "--set", "speed=176"]
 BASELINE = Path(__file__).parents[1] / "regress" / "baselines" / "navion_level.json"
-RIGID_X0 = [a for k, v in dict(x=0, y=0, z=0, vx=1, vy=0, vz=0, P=0.1, Q=0, R=0, q1=0, q2=0, q3=0, q4=1).items()
-            for a in ("--initial", f"{k}={v}")]
+RIGID_X0 = [
+    a
+    for k, v in dict(x=0, y=0, z=0, vx=1, vy=0, vz=0, P=0.1, Q=0, R=0, q1=0, q2=0, q3=0, q4=1).items()
+    for a in ("--initial", f"{k}={v}")
+]
 
 
 def _strict(text):
@@ -47,8 +50,19 @@ def cases(tmp):
         out.append(["simulate", *model, "--t-final", "1", "--steps", "5", "--json"])
     out.append(["derivatives", *NAVION, "--axes", "body", "--json"])
     out.append(["simulate", "rigid_body", *RIGID_X0, "--t-final", "1", "--json"])
-    out.append(["sweep", "navion", "--condition", "level", "--grid", "speed=150,176", "--output", tmp / "s.json",
-                "--json"])
+    out.append(
+        [
+            "sweep",
+            "navion",
+            "--condition",
+            "level",
+            "--grid",
+            "speed=150,176",
+            "--output",
+            tmp / "s.json",
+            "--json",
+        ]
+    )
     out.append(["regress", "save", tmp / "b.json", *NAVION, "--quantities", "derivatives", "--json"])
     out.append(["regress", "check", tmp / "navion.json", "--json"])
     out.append(["regress", "check", tmp / "navion.json", "--json", "--all"])
@@ -73,8 +87,11 @@ def test_every_subcommand_prints_one_json_object(tmp_path, capsys):
 
 def test_failed_computations_still_print_one_object(tmp_path, capsys):
     slow = ["f16", "--condition", "level", "--set", "speed=80", "--set", "altitude=0"]
-    for argv in (["trim", *slow, "--json"], ["linearize", *slow, "--json"],
-                 ["simulate", *slow, "--t-final", "1", "--json"]):
+    for argv in (
+        ["trim", *slow, "--json"],
+        ["linearize", *slow, "--json"],
+        ["simulate", *slow, "--t-final", "1", "--json"],
+    ):
         obj = one_object(capsys, argv, codes=(1,))
         assert obj["success"] is False
     data = json.loads(BASELINE.read_text())
@@ -84,7 +101,11 @@ def test_failed_computations_still_print_one_object(tmp_path, capsys):
     assert obj["success"] is False
 
 
-@pytest.mark.parametrize("model", sorted(i.name for i in library.list_models()))
+# The models shipped in models/ (JSBSim imports, named "jsbsim:...", depend on an external data set).
+BUNDLED = sorted(p.name for p in library.models_directory().iterdir() if (p / "model.py").is_file())
+
+
+@pytest.mark.parametrize("model", BUNDLED)
 def test_info_lists_units_for_every_bundled_model(capsys, model):
     obj = one_object(capsys, ["info", model, "--json"])
     assert obj["states"] and all("unit" in s for s in obj["states"])

@@ -23,7 +23,9 @@ def run(capsys, *argv):
 
 
 def rigid_body_initial(**over):
-    x0 = dict(x=1.0, y=2.0, z=3.0, vx=0.5, vy=-0.25, vz=2.0, P=0.0, Q=0.0, R=0.0, q1=0.0, q2=0.0, q3=0.0, q4=1.0)
+    x0 = dict(
+        x=1.0, y=2.0, z=3.0, vx=0.5, vy=-0.25, vz=2.0, P=0.0, Q=0.0, R=0.0, q1=0.0, q2=0.0, q3=0.0, q4=1.0
+    )
     x0.update(over)
     return [a for k, v in x0.items() for a in ("--initial", f"{k}={v}")]
 
@@ -52,8 +54,9 @@ def test_perturbation_and_input_step_change_the_motion(capsys):
 
 
 def test_given_initial_state_straight_line(capsys):
-    code, out, _ = run(capsys, "simulate", "rigid_body", *rigid_body_initial(), "--t-final", "4", "--steps", "8",
-                       "--json")
+    code, out, _ = run(
+        capsys, "simulate", "rigid_body", *rigid_body_initial(), "--t-final", "4", "--steps", "8", "--json"
+    )
     assert code == 0
     obj = json.loads(out)
     t = np.array(obj["t"])
@@ -67,7 +70,9 @@ def test_table_and_output_files(tmp_path, capsys):
     code, out, _ = run(capsys, *NAVION, "--t-final", "2", "--steps", "4", "--output", csv_path)
     assert code == 0 and "t [s]" in out and "VT [ft/s]" in out and f"wrote {csv_path}" in out
     rows = list(csv.reader(csv_path.open()))
-    assert rows[0][:2] == ["t [s]", "x.VT [ft/s]"] and "u.elevator [rad]" in rows[0] and "y.VT [ft/s]" in rows[0]
+    assert (
+        rows[0][:2] == ["t [s]", "x.VT [ft/s]"] and "u.elevator [rad]" in rows[0] and "y.VT [ft/s]" in rows[0]
+    )
     assert len(rows) == 6 and float(rows[-1][0]) == pytest.approx(2.0)
     code, out, _ = run(capsys, *NAVION, "--t-final", "2", "--steps", "4", "--output", json_path, "--json")
     stdout_obj = json.loads(out)
@@ -104,6 +109,18 @@ def test_bad_arguments_exit_2(capsys, argv):
 
 
 def test_failed_trim_exits_1(capsys):
-    code, out, _ = run(capsys, "simulate", "f16", "--condition", "level", "--set", "speed=80", "--set",
-                       "altitude=0", "--t-final", "1", "--json")
+    code, out, _ = run(
+        capsys,
+        "simulate",
+        "f16",
+        "--condition",
+        "level",
+        "--set",
+        "speed=80",
+        "--set",
+        "altitude=0",
+        "--t-final",
+        "1",
+        "--json",
+    )
     assert code == 1 and json.loads(out)["success"] is False

@@ -127,7 +127,9 @@ def test_weights_rules():
     with pytest.raises(SpecificationError, match="LinearModel"):
         lqr_design(control.ss([[0.0]], [[1.0]], [[1.0]], [[0.0]]), {}, {"u": 1.0})
     # unnamed states get weight 0: Q = 0 on a stable plant gives K = 0
-    stable = LinearModel.from_statespace(control.ss([[-1.0]], [[1.0]], [[1.0]], [[0.0]], states=["a"], inputs=["u"]))
+    stable = LinearModel.from_statespace(
+        control.ss([[-1.0]], [[1.0]], [[1.0]], [[0.0]], states=["a"], inputs=["u"])
+    )
     d = lqr_design(stable, {}, {"u": 1.0})
     np.testing.assert_allclose(d.K, 0.0, atol=1e-12)
 
@@ -135,4 +137,6 @@ def test_weights_rules():
 def test_unstabilizable_selection_is_reported(f16):
     _, _, lin = f16
     with pytest.raises(SpecificationError, match="stabiliz"):
-        lqr_design(lin, {"alpha": 1.0}, {"elevator": 1.0}, states=["alpha", "Q", "north"], inputs=["elevator"])
+        lqr_design(
+            lin, {"alpha": 1.0}, {"elevator": 1.0}, states=["alpha", "Q", "north"], inputs=["elevator"]
+        )

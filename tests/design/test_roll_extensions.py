@@ -58,8 +58,9 @@ def test_f16_nonlinear_roll_decay(f16):
     d = design_roll_autopilot(RollPlant.from_linear_model(lin), 0.5, p0=0.2)
     v = verify_roll_autopilot(d, m, r, roll_rate="P", control="aileron", t_final=1.0, n=201)
     # Over the first settling time the nonlinear roll rate follows eq. 2.130 to 4 % of p(0); the 2 % band
-    # is first reached within 30 % of the design t_s (earlier: the sideslip coupling helps the first decay).  Afterwards the Dutch roll (sideslip coupling that the
-    # single-axis design ignores, Example 2.2 remarks) leaves a residual below 4 % of p(0).
+    # is first reached within 30 % of the design t_s (earlier: the sideslip coupling helps the first decay).
+    # Afterwards the Dutch roll (the coupling the single-axis design ignores, Example 2.2 remarks) leaves a
+    # residual below 4 % of p(0).
     early = v.t - v.t[0] <= d.settling_time
     assert np.max(np.abs(v.p - v.p_analytic)[early]) < 0.04 * 0.2
     assert abs(v.first_settling_time - 0.5) < 0.3 * 0.5

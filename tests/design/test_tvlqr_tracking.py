@@ -53,10 +53,21 @@ def test_riccati_backward_matches_are_for_time_invariant_plant(orbit):
     from flightsym.linearize import LinearModel
 
     lm = LinearModel(
-        model_name="frozen", states=lt.states, inputs=lt.inputs, disturbances=(), outputs=(),
-        state_units=("m",) * 3 + ("m/s",) * 3, input_units=("m/s^2",) * 3, disturbance_units=(),
-        output_units=(), A=lt.A[0], B=lt.B[0], G=np.zeros((6, 0)), C=np.zeros((0, 6)),
-        D=np.zeros((0, 3)), f0=np.zeros(6),
+        model_name="frozen",
+        states=lt.states,
+        inputs=lt.inputs,
+        disturbances=(),
+        outputs=(),
+        state_units=("m",) * 3 + ("m/s",) * 3,
+        input_units=("m/s^2",) * 3,
+        disturbance_units=(),
+        output_units=(),
+        A=lt.A[0],
+        B=lt.B[0],
+        G=np.zeros((6, 0)),
+        C=np.zeros((0, 6)),
+        D=np.zeros((0, 3)),
+        f0=np.zeros(6),
     )
     np.testing.assert_allclose(g(0.0), lqr_design(lm, Q, R).K, rtol=1e-5, atol=1e-12)
 
@@ -76,7 +87,9 @@ def test_gain_is_interpolable_and_symmetric(orbit):
     ev = g.frozen_eigenvalues()
     early = lt.t <= 1000.0
     assert np.all(ev[early].real < 0)
-    np.testing.assert_allclose(g(lt.t[-1]), 0.0, atol=1e-15)  # K(tf) = R⁻¹ Bᵀ Qf = 0: B drives velocities only
+    np.testing.assert_allclose(
+        g(lt.t[-1]), 0.0, atol=1e-15
+    )  # K(tf) = R⁻¹ Bᵀ Qf = 0: B drives velocities only
 
 
 def test_tracking_error_decays_on_nonlinear_orbit(orbit):

@@ -39,14 +39,26 @@ def test_checked_in_file_has_the_documented_layout(data):
     assert data["format"] == FORMAT_NAME and data["format_version"] == FORMAT_VERSION
     assert data["flightsym_version"] and "CasADi" in data["hash_covers"]
     (p,) = data["points"]
-    for key in ("id", "model", "condition", "arguments", "parameters", "axes", "model_hash", "flightsym_version",
-                "operating_point", "quantities"):
+    for key in (
+        "id",
+        "model",
+        "condition",
+        "arguments",
+        "parameters",
+        "axes",
+        "model_hash",
+        "flightsym_version",
+        "operating_point",
+        "quantities",
+    ):
         assert key in p, key
     assert p["model_hash"].startswith("sha256:") and len(p["model_hash"]) == 7 + 64
     q = p["quantities"]
     assert q["derivatives"]["units"]["M_q"] == "lbf*ft/(rad/s)" and q["derivatives"]["axes"] == "stability"
     assert q["A"]["rows"] == q["A"]["cols"] == q["B"]["rows"] and len(q["B"]["cols"]) == 4
-    assert len(q["A"]["values"]) == len(q["A"]["rows"]) and len(q["eigenvalues"]["values"]) == len(q["A"]["rows"])
+    assert len(q["A"]["values"]) == len(q["A"]["rows"]) and len(q["eigenvalues"]["values"]) == len(
+        q["A"]["rows"]
+    )
     assert {m["name"] for m in q["modes"]["values"]} >= {"short period", "phugoid", "dutch roll"}
     assert p["operating_point"]["states"]["VT"] == pytest.approx(176.0)
 

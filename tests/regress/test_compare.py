@@ -76,7 +76,9 @@ def test_missing_added_and_non_finite_entries(base):
     del cur["quantities"]["derivatives"]["values"]["X_u"]
     cur["quantities"]["derivatives"]["values"]["X_new"] = 1.0
     cur["quantities"]["derivatives"]["values"]["Z_u"] = None
-    cur["quantities"]["modes"]["values"] = [m for m in cur["quantities"]["modes"]["values"] if m["name"] != "phugoid"]
+    cur["quantities"]["modes"]["values"] = [
+        m for m in cur["quantities"]["modes"]["values"] if m["name"] != "phugoid"
+    ]
     del cur["quantities"]["A"]
     v = _verdicts(compare_point(base, stored, cur))
     assert v["derivatives[X_u]"] == "MISSING" and v["derivatives[Z_u]"] == "MISSING"

@@ -11,6 +11,9 @@ import textwrap
 
 import pytest
 
+from flightsym.regress import PointSpec
+from flightsym.regress.pytest_plugin import BaselineChecker, BaselineHashWarning
+
 TEST = textwrap.dedent(
     """
     from flightsym.regress import PointSpec
@@ -27,7 +30,10 @@ TEST = textwrap.dedent(
 def _pytest(project, *args):
     return subprocess.run(
         [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", *args],
-        cwd=project, capture_output=True, text=True, timeout=120,
+        cwd=project,
+        capture_output=True,
+        text=True,
+        timeout=120,
     )
 
 
@@ -40,23 +46,38 @@ def project(tmp_path_factory):
     return root
 
 
-def test_missing_baseline_fails_then_update_creates_then_check_passes_then_drift_fails(project):
+def test_update_option_creates_and_drift_fails_with_the_table(project):
     base = project / "baselines" / "navion.json"
-    proc = _pytest(project)
-    assert proc.returncode == 1 and "--flightsym-update-baselines" in proc.stdout
     proc = _pytest(project, "--flightsym-update-baselines")
     assert proc.returncode == 0, proc.stdout + proc.stderr
-    assert set(json.loads(base.read_text())["points"][0]["quantities"]) == {"derivatives", "eigenvalues"}
-    proc = _pytest(project)
-    assert proc.returncode == 0, proc.stdout + proc.stderr
     data = json.loads(base.read_text())
+    assert set(data["points"][0]["quantities"]) == {"derivatives", "eigenvalues"}
     data["points"][0]["quantities"]["derivatives"]["values"]["Z_alpha"] *= 1.001
     base.write_text(json.dumps(data))
     proc = _pytest(project)
     assert proc.returncode == 1
     assert "derivatives[Z_alpha]" in proc.stdout and "DRIFT" in proc.stdout
-    data["points"][0]["quantities"]["derivatives"]["values"]["Z_alpha"] /= 1.001
+
+
+SPEC = PointSpec("navion", "level", {"speed": 176.0}, quantities=("eigenvalues",))
+
+
+def test_checker_in_process(tmp_path):
+    checker = BaselineChecker(update=False, root=tmp_path)
+    with pytest.raises(pytest.fail.Exception, match="--flightsym-update-baselines"):
+        checker.check("b.json", [SPEC])  # missing file
+    assert BaselineChecker(update=True, root=tmp_path).check("b.json", [SPEC]) is None
+    report = checker.check("b.json", [SPEC])
+    assert report.passed and not report.warnings
+    other = PointSpec("navion", "level", {"speed": 200.0}, quantities=("eigenvalues",))
+    with pytest.raises(pytest.fail.Exception, match="lacks point"):
+        checker.check("b.json", [SPEC, other])
+    data = json.loads((tmp_path / "b.json").read_text())
     data["points"][0]["model_hash"] = "sha256:" + "2" * 64
-    base.write_text(json.dumps(data))
-    proc = _pytest(project, "-W", "default")
-    assert proc.returncode == 0 and "BaselineHashWarning" in proc.stdout
+    (tmp_path / "b.json").write_text(json.dumps(data))
+    with pytest.warns(BaselineHashWarning, match="model hash changed"):
+        assert checker.check("b.json", [SPEC]).passed
+    with pytest.raises(pytest.fail.Exception, match="MODEL HASH CHANGED"):
+        checker.check(tmp_path / "b.json", strict_hash=True)  # absolute path
+    with pytest.raises(pytest.fail.Exception, match="no point specs"):
+        BaselineChecker(update=True, root=tmp_path).check("new.json")

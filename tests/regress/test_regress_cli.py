@@ -27,14 +27,26 @@ def copy_(tmp_path):
 
 def test_save_creates_appends_and_replaces(tmp_path, capsys):
     f = tmp_path / "b.json"
-    code, out, _ = run(capsys, "regress", "save", f, *SAVE_NAVION, "--quantities", "derivatives,eigenvalues",
-                       "--rtol", "derivatives=1e-5", "--atol", "derivatives[M_q]=0.01")
+    code, out, _ = run(
+        capsys,
+        "regress",
+        "save",
+        f,
+        *SAVE_NAVION,
+        "--quantities",
+        "derivatives,eigenvalues",
+        "--rtol",
+        "derivatives=1e-5",
+        "--atol",
+        "derivatives[M_q]=0.01",
+    )
     assert code == 0 and "saved point navion/level/speed=176" in out
     p = json.loads(f.read_text())["points"][0]
     assert set(p["quantities"]) == {"derivatives", "eigenvalues"}
     assert p["tolerances"] == {"derivatives": {"rtol": 1e-5}, "derivatives[M_q]": {"atol": 0.01}}
-    code, out, _ = run(capsys, "regress", "save", f, "navion", "--condition", "level", "--set", "speed=200",
-                       "--json")
+    code, out, _ = run(
+        capsys, "regress", "save", f, "navion", "--condition", "level", "--set", "speed=200", "--json"
+    )
     assert code == 0 and json.loads(out)["points"] == ["navion/level/speed=176", "navion/level/speed=200"]
     code, _, _ = run(capsys, "regress", "save", f, *SAVE_NAVION, "--quantities", "A")  # same id: replaced
     data = json.loads(f.read_text())
@@ -111,7 +123,19 @@ def test_bad_arguments_exit_2(tmp_path, capsys, argv):
 def test_failed_trim_exits_1_and_writes_nothing(tmp_path, capsys):
     f = tmp_path / "b.json"
     # 80 ft/s is far below the F-16's level-flight speed range: the trim saturates and fails
-    code, out, err = run(capsys, "regress", "save", f, "f16", "--condition", "level", "--set", "speed=80",
-                         "--set", "altitude=0", "--json")
+    code, out, err = run(
+        capsys,
+        "regress",
+        "save",
+        f,
+        "f16",
+        "--condition",
+        "level",
+        "--set",
+        "speed=80",
+        "--set",
+        "altitude=0",
+        "--json",
+    )
     assert code == 1 and not f.exists() and "trim" in err
     assert json.loads(out)["success"] is False

@@ -1,0 +1,124 @@
+"""Import of JSBSim's bundled aircraft: which translate, loading by name, mass properties and frames.
+
+Oracles: JSBSim itself (``jsbsim`` 1.3.3) -- its computed weight, CG and inertia properties (to 1e-10
+relative) and its wind-to-body matrix ``FGAuxiliary::GetTw2b`` (to 1e-14).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import flightsym
+from flightsym.assemble import aircraft_wind
+from flightsym.errors import ModelNotFoundError, SpecificationError
+from flightsym.io import jsbsim as J
+from flightsym.io.jsbsim_model import aero_model, input_name, read_aircraft
+from flightsym.io.xml_functions import JSBSimFormatError
+
+jsbsim = pytest.importorskip("jsbsim")
+
+#: Must translate fully (the issue's acceptance set).
+REQUIRED = ("c172x", "f16", "737")
+
+
+def _scan() -> tuple[list[str], dict[str, str]]:
+    ok, failed = [], {}
+    for name in J.jsbsim_aircraft_names():
+        try:
+            aero_model(J.read(name))
+            ok.append(name)
+        except JSBSimFormatError as exc:
+            failed[name] = str(exc)
+    return ok, failed
+
+
+def test_bundled_aircraft_scan():
+    ok, failed = _scan()
+    for name in REQUIRED:
+        assert name in ok, failed.get(name)
+    assert len(ok) >= 40, failed
+    # every failure is a clear error naming a file line (never a silent zero)
+    for name, msg in failed.items():
+        assert ".xml:" in msg, (name, msg)
+
+
+def test_load_model_by_prefix_and_listing():
+    model = flightsym.load_model("jsbsim:c172x")
+    assert model.unit_system == "US"
+    assert {"elevator", "rudder", "thrust"} <= set(model.inputs.names)
+    names = [info.name for info in flightsym.list_models()]
+    assert "jsbsim:c172x" in names and "f16" in names
+    with pytest.raises(ModelNotFoundError, match="no bundled JSBSim aircraft called 'nonesuch'"):
+        flightsym.load_model("jsbsim:nonesuch")
+
+
+def test_load_from_path_and_options(tmp_path):
+    path = J.aircraft_path("c172x")
+    m = J.load_jsbsim_model(path, fixed_inputs={"flap": 0.0}, name="c172_test")
+    assert m.name == "c172_test" and "flap" in m.parameters.names and "flap" not in m.inputs.names
+    with pytest.raises(SpecificationError, match="'nonesuch' is not an input"):
+        J.load_jsbsim_model(path, fixed_inputs={"nonesuch": 0.0})
+    with pytest.raises(SpecificationError, match="thrust must be"):
+        J.load_jsbsim_model(path, thrust="bogus")
+    with pytest.raises(ModelNotFoundError):
+        J.aircraft_path(tmp_path / "missing.xml")
+    assert J.load_jsbsim_model("f16", thrust="per_engine").inputs.names[-1] == "thrust_0"
+
+
+def test_unknown_property_error_names_file_and_line(tmp_path):
+    src = J.aircraft_path("c172x").read_text()
+    bad = src.replace(
+        "<property>velocities/w-aero-fps</property>", "<property>velocities/w-typo</property>", 1
+    )
+    line = src[: src.index("<property>velocities/w-aero-fps</property>")].count("\n") + 1
+    path = tmp_path / "bad.xml"
+    path.write_text(bad)
+    with pytest.raises(JSBSimFormatError, match=rf"bad\.xml:{line}: property 'velocities/w-typo'"):
+        aero_model(read_aircraft(path))
+
+
+def test_unknown_section_element(tmp_path):
+    src = J.aircraft_path("c172x").read_text().replace("<aerodynamics>", "<aerodynamics>\n<bogus/>", 1)
+    path = tmp_path / "bad2.xml"
+    path.write_text(src)
+    with pytest.raises(JSBSimFormatError, match=r"unknown element <bogus> in <aerodynamics>"):
+        aero_model(read_aircraft(path))
+
+
+def test_input_names():
+    assert input_name("fcs/elevator-pos-rad") == "elevator"
+    assert input_name("fcs/elevator-pos-deg") == "elevator"
+    assert input_name("fcs/mag-elevator-pos-rad") == "elevator"
+    assert input_name("fcs/left-aileron-pos-norm") == "left_aileron_norm"
+    assert input_name("fcs/lef-pos-rad") == "lef_pos_rad"
+
+
+@pytest.mark.parametrize("name", REQUIRED + ("pa28",))
+def test_mass_properties_match_jsbsim(name):
+    fdm = jsbsim.FGFDMExec(root_dir=jsbsim.get_default_root_dir())
+    fdm.set_debug_level(0)
+    fdm.load_model(name)
+    fdm["ic/vt-fps"] = 200.0
+    fdm["ic/h-sl-ft"] = 5000.0
+    fdm.run_ic()
+    d = J.read(name)
+    assert d.weight == pytest.approx(fdm["inertia/weight-lbs"], rel=1e-12)
+    cg = [fdm[f"inertia/cg-{a}-in"] for a in "xyz"]
+    np.testing.assert_allclose(d.cg, cg, rtol=1e-12, atol=1e-12)
+    Jt = d.inertia
+    # JSBSim reports the tensor's elements in the structural frame: xy and yz flip sign, xz not
+    reported = [fdm[f"inertia/i{a}-slugs_ft2"] for a in ("xx", "yy", "zz", "xy", "xz", "yz")]
+    mine = [Jt[0, 0], Jt[1, 1], Jt[2, 2], -Jt[0, 1], Jt[0, 2], -Jt[1, 2]]
+    np.testing.assert_allclose(mine, reported, rtol=1e-10, atol=1e-8 * abs(Jt[0, 0]))
+
+
+def test_wind_to_body_matrix_matches_jsbsim():
+    fdm = jsbsim.FGFDMExec(root_dir=jsbsim.get_default_root_dir())
+    fdm.set_debug_level(0)
+    fdm.load_model("c172x")
+    fdm["ic/vt-fps"], fdm["ic/alpha-rad"], fdm["ic/beta-rad"] = 150.0, 0.2, -0.15
+    fdm.run_ic()
+    Tw2b = np.asarray(fdm.get_auxiliary().get_Tw2b())
+    mine = aircraft_wind.C_body_from_wind(fdm["aero/alpha-rad"], fdm["aero/beta-rad"])
+    np.testing.assert_allclose(mine, Tw2b, atol=1e-14)
