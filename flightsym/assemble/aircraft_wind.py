@@ -59,10 +59,33 @@ __all__ = [
     "WindAxesStates",
     "declare_states",
     "set_equations",
+    "add_standard_outputs",
+    "ROLES",
 ]
 
 #: State names declared by :func:`declare_states`, in order.
 STATE_NAMES = ("VT", "alpha", "beta", "phi", "theta", "psi", "P", "Q", "R", "north", "east", "altitude")
+
+#: Trim/linearization roles of the states of :func:`declare_states` and the outputs and auxiliaries of
+#: :func:`add_standard_outputs`; a vehicle adds its own (controls, geometry parameters, engine state).
+ROLES = {
+    "speed": "VT",
+    "altitude": "altitude",
+    "alpha": "alpha",
+    "beta": "beta",
+    "gamma": "gamma",
+    "phi": "phi",
+    "theta": "theta",
+    "psi": "psi",
+    "p": "P",
+    "q": "Q",
+    "r": "R",
+    "north": "north",
+    "east": "east",
+    "load_factor": "nz",
+    "lateral_acceleration": "ny",
+    "qbar": "qbar",
+}
 
 
 def body_velocity(VT: Any, alpha: Any, beta: Any) -> Any:
@@ -377,3 +400,45 @@ def set_equations(
     out = dict(rhs)
     out["altitude_rate"] = nav[2]
     return out
+
+
+def add_standard_outputs(
+    b: ModelBuilder,
+    s: WindAxesStates,
+    rhs: dict[str, ca.SX],
+    F_b: Any,
+    tau_b: Any,
+    *,
+    mass: Any,
+    g: Any,
+    qbar: Any,
+    mach: Any = None,
+    atmosphere: str = "",
+    force_note: str = "aerodynamic + thrust force",
+    moment_note: str = "moment about the c.g.",
+) -> None:
+    """Declare the outputs and force/moment auxiliaries every wind-axes aircraft publishes.
+
+    Outputs ``VT, alpha, beta`` (the states), ``nz, ny`` (load factors of :func:`load_factors`), ``mach``
+    (when given), ``qbar`` and ``gamma`` (flight-path angle from the altitude rate in ``rhs``, as returned by
+    :func:`set_equations`); auxiliaries ``X, Y, Z`` and ``L, M, N`` (body axes) that stability-derivative
+    extraction differentiates.  ``atmosphere`` names the atmosphere model in the descriptions.
+    """
+    lab = unit_labels(b.unit_system or "US")
+    where = f" ({atmosphere})" if atmosphere else ""
+    _, ny, nz = load_factors(F_b, mass, g)
+    b.output("VT", s.VT, lab["velocity"], "airspeed")
+    b.output("alpha", s.alpha, "rad", "angle of attack")
+    b.output("beta", s.beta, "rad", "sideslip angle")
+    b.output("nz", nz, "g", "normal load factor -Z/(m g), positive up (1 in level flight)")
+    b.output("ny", ny, "g", "lateral acceleration Y/(m g) at the c.g.")
+    if mach is not None:
+        b.output("mach", mach, "1", f"Mach number{where}")
+    b.output("qbar", qbar, lab["pressure"], f"dynamic pressure{where}")
+    b.output(
+        "gamma", flight_path_angle(s.VT, rhs["altitude_rate"]), "rad", "flight-path angle asin(h_dot / VT)"
+    )
+    for k, axis in enumerate("XYZ"):
+        b.auxiliary(axis, F_b[k], lab["force"], f"{force_note}, body {axis.lower()}")
+    for k, (axis, word) in enumerate((("L", "rolling"), ("M", "pitching"), ("N", "yawing"))):
+        b.auxiliary(axis, tau_b[k], lab["torque"], f"{word} {moment_note}")

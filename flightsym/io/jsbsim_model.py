@@ -915,15 +915,9 @@ def build_model(
     Jt = inertia_tensor(Jp["Jxx"], Jp["Jyy"], Jp["Jzz"], Jp["Jxy"], Jp["Jxz"], Jp["Jyz"])
     rhs = aircraft_wind.set_equations(b, s, F_b, tau_b, mass=mass, g=g, inertia=Jt, implicit=implicit)
 
-    _, ny, nz = aircraft_wind.load_factors(F_b, mass, g)
-    b.output("VT", s.VT, "ft/s", "airspeed")
-    b.output("alpha", s.alpha, "rad", "angle of attack")
-    b.output("beta", s.beta, "rad", "sideslip")
-    b.output("nz", nz, "g", "normal load factor -Z/(m g)")
-    b.output("ny", ny, "g", "lateral acceleration Y/(m g)")
-    b.output("mach", s.VT / a, "1", "Mach number (US76)")
-    b.output("qbar", qbar, "lbf/ft^2", "dynamic pressure (US76)")
-    b.output("gamma", aircraft_wind.flight_path_angle(s.VT, rhs["altitude_rate"]), "rad", "flight-path angle")
+    aircraft_wind.add_standard_outputs(
+        b, s, rhs, F_b, tau_b, mass=mass, g=g, qbar=qbar, mach=s.VT / a, atmosphere="US76"
+    )
     for k, (axis, unit) in enumerate((("fbx", "lbf"), ("fby", "lbf"), ("fbz", "lbf"))):
         b.auxiliary(f"{axis}_aero", F_aero[k], unit, f"aerodynamic force, JSBSim forces/{axis}-aero-lbs")
     for k, axis in enumerate(("l", "m", "n")):
@@ -932,25 +926,7 @@ def build_model(
         )
     b.auxiliary("rho", rho, "slug/ft^3", "air density (US76)")
 
-    roles = {
-        "speed": "VT",
-        "altitude": "altitude",
-        "alpha": "alpha",
-        "beta": "beta",
-        "gamma": "gamma",
-        "phi": "phi",
-        "theta": "theta",
-        "psi": "psi",
-        "p": "P",
-        "q": "Q",
-        "r": "R",
-        "north": "north",
-        "east": "east",
-        "load_factor": "nz",
-        "lateral_acceleration": "ny",
-        "qbar": "qbar",
-        "mass": "mass",
-    }
+    roles = {**aircraft_wind.ROLES, "mass": "mass"}
     roles.update(thrust_sig)
     inputs = [n for n in aero.inputs if n not in fixed_inputs]
     for role, preferred in (

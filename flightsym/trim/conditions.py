@@ -22,6 +22,10 @@ overridden by the ``roles=`` argument of every condition.  Documented role names
 and radians.  A condition that needs a role the model does not provide raises
 :class:`~flightsym.errors.SpecificationError` naming the role.
 
+Secondary inputs: inputs listed in ``model.metadata["secondary_inputs"]`` (flaps, speed brakes, spoilers, gear
+of an imported JSBSim aircraft) are held at zero (clipped into their bounds) by the aircraft conditions, so
+they neither add unknowns nor drift to non-physical settings; fix another value with ``TrimSpec.fix``.
+
 Conventions: gravity acts along the local vertical; a positive bank angle is a right turn; the turn is
 coordinated by zero sideslip (``beta`` role) or, failing that, zero lateral acceleration.
 """
@@ -177,6 +181,9 @@ def _flight(
     psi_rate: float | None = 0.0,
 ) -> None:
     """Common part of the aircraft conditions: speed, altitude, flight path, heading and position."""
+    for name in model.metadata.get("secondary_inputs", ()) or ():
+        sig = model.inputs[name]
+        b.fixed.setdefault(name, min(max(0.0, sig.lower), sig.upper))
     speed = _number("speed", speed)
     if speed <= 0:
         raise SpecificationError(f"condition argument 'speed' must be positive, got {speed}")

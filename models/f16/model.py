@@ -46,27 +46,12 @@ LIMITS = {
 
 #: Role name -> signal name, for trim and linearization.
 ROLES = {
-    "speed": "VT",
-    "altitude": "altitude",
-    "alpha": "alpha",
-    "beta": "beta",
-    "gamma": "gamma",
-    "phi": "phi",
-    "theta": "theta",
-    "psi": "psi",
-    "p": "P",
-    "q": "Q",
-    "r": "R",
-    "north": "north",
-    "east": "east",
-    "load_factor": "nz",
-    "lateral_acceleration": "ny",
+    **aircraft_wind.ROLES,
     "throttle": "throttle",
     "elevator": "elevator",
     "aileron": "aileron",
     "rudder": "rudder",
     "power": "power",
-    "qbar": "qbar",
     "S": "S",
     "cbar": "cbar",
     "b": "b",
@@ -414,28 +399,10 @@ def build(*, inertia: str = "exact") -> Model:
         rhs = aircraft_wind.set_equations(b, s, F_b, tau_b, mass=mass, g=g, rate_equation=rates)
     b.set_derivative("power", power_rate(power, power_command(throttle)))
 
-    _, ny, nz = aircraft_wind.load_factors(F_b, mass, g)
-    b.output("VT", s.VT, "ft/s", "airspeed")
-    b.output("alpha", s.alpha, "rad", "angle of attack")
-    b.output("beta", s.beta, "rad", "sideslip angle")
-    b.output("nz", nz, "g", "normal load factor -Z/(m g), positive up (1 in level flight)")
-    b.output("ny", ny, "g", "lateral acceleration Y/(m g) at the c.g.")
-    b.output("mach", mach, "1", "Mach number (book atmosphere)")
-    b.output("qbar", qbar, "lbf/ft^2", "dynamic pressure (book atmosphere)")
-    b.output(
-        "gamma",
-        aircraft_wind.flight_path_angle(s.VT, rhs["altitude_rate"]),
-        "rad",
-        "flight-path angle asin(altitude rate / VT)",
+    aircraft_wind.add_standard_outputs(
+        b, s, rhs, F_b, tau_b, mass=mass, g=g, qbar=qbar, mach=mach, atmosphere="book atmosphere"
     )
-
     for name, expr, unit, desc in (
-        ("X", F_b[0], "lbf", "aerodynamic + thrust force, body x"),
-        ("Y", F_b[1], "lbf", "aerodynamic force, body y"),
-        ("Z", F_b[2], "lbf", "aerodynamic force, body z"),
-        ("L", tau_b[0], "lbf*ft", "rolling moment about the c.g."),
-        ("M", tau_b[1], "lbf*ft", "pitching moment about the c.g."),
-        ("N", tau_b[2], "lbf*ft", "yawing moment about the c.g."),
         ("CX", coef["CXT"], "1", "total body-x force coefficient CXT"),
         ("CY", coef["CYT"], "1", "total body-y force coefficient CYT"),
         ("CZ", coef["CZT"], "1", "total body-z force coefficient CZT"),

@@ -71,26 +71,11 @@ LIMITS = {
 }
 
 ROLES = {
-    "speed": "VT",
-    "altitude": "altitude",
-    "alpha": "alpha",
-    "beta": "beta",
-    "gamma": "gamma",
-    "phi": "phi",
-    "theta": "theta",
-    "psi": "psi",
-    "p": "P",
-    "q": "Q",
-    "r": "R",
-    "north": "north",
-    "east": "east",
-    "load_factor": "nz",
-    "lateral_acceleration": "ny",
+    **aircraft_wind.ROLES,
     "throttle": "throttle",
     "elevator": "elevator",
     "aileron": "aileron",
     "rudder": "rudder",
-    "qbar": "qbar",
     "S": "S",
     "cbar": "cbar",
     "b": "b",
@@ -271,21 +256,8 @@ def build() -> Model:
     J = inertia_tensor(Js["Ixx"], Js["Iyy"], Js["Izz"], 0.0, -Ixz, 0.0)
     rhs = aircraft_wind.set_equations(b, s, F_b, tau_b, mass=mass, g=g, inertia=J, implicit=True)
 
-    _, ny, nz = aircraft_wind.load_factors(F_b, mass, g)
-    b.output("VT", s.VT, "ft/s", "airspeed")
-    b.output("alpha", s.alpha, "rad", "angle of attack")
-    b.output("beta", s.beta, "rad", "sideslip angle")
-    b.output("nz", nz, "g", "normal load factor -Z/(m g)")
-    b.output("ny", ny, "g", "lateral acceleration Y/(m g)")
-    b.output("qbar", qbar, "lbf/ft^2", "dynamic pressure")
-    b.output("gamma", aircraft_wind.flight_path_angle(s.VT, rhs["altitude_rate"]), "rad", "flight-path angle")
+    aircraft_wind.add_standard_outputs(b, s, rhs, F_b, tau_b, mass=mass, g=g, qbar=qbar)
     for name, expr, unit, desc in (
-        ("X", F_b[0], "lbf", "aerodynamic + thrust force, body x"),
-        ("Y", F_b[1], "lbf", "aerodynamic force, body y"),
-        ("Z", F_b[2], "lbf", "aerodynamic force, body z"),
-        ("L", tau_b[0], "lbf*ft", "rolling moment"),
-        ("M", tau_b[1], "lbf*ft", "pitching moment"),
-        ("N", tau_b[2], "lbf*ft", "yawing moment"),
         ("CD", coef.CD, "1", "drag coefficient (wind axes)"),
         ("CY", coef.CY, "1", "side-force coefficient (wind axes)"),
         ("CL", coef.CL, "1", "lift coefficient (wind axes)"),

@@ -37,3 +37,20 @@ def test_notebooks_have_no_committed_outputs():
             if cell["cell_type"] == "code":
                 assert not cell.get("outputs"), f"{nb.name} has committed outputs"
                 assert cell.get("execution_count") is None, f"{nb.name} has execution counts"
+
+
+def test_readme_python_example_runs():
+    """The README's Python example is executed as written (it trims, linearizes and designs on the F-16)."""
+    import contextlib
+    import io
+
+    text = (ROOT / "README.md").read_text()
+    blocks = re.findall(r"```python\n(.*?)\n```", text.split("## In Python", 1)[1].split("\n## ", 1)[0], flags=re.S)
+    assert len(blocks) == 1
+    assert len(blocks[0].splitlines()) <= 25
+    namespace: dict = {}
+    with contextlib.redirect_stdout(io.StringIO()) as out:
+        exec(compile(blocks[0], "README.md", "exec"), namespace)  # noqa: S102 - our own README, not user input
+    assert "design" in namespace
+    assert namespace["design"].stable and namespace["design"].simulation is not None
+    assert "short period" in out.getvalue() or "phugoid" in out.getvalue()

@@ -122,3 +122,19 @@ def test_wind_to_body_matrix_matches_jsbsim():
     Tw2b = np.asarray(fdm.get_auxiliary().get_Tw2b())
     mine = aircraft_wind.C_body_from_wind(fdm["aero/alpha-rad"], fdm["aero/beta-rad"])
     np.testing.assert_allclose(mine, Tw2b, atol=1e-14)
+
+
+def test_level_condition_holds_secondary_inputs_and_derivatives_follow():
+    """Flaps of an imported aircraft are held at zero by the aircraft conditions (no free, undetermined
+    unknown), and stability derivatives come out of the standard X..N auxiliaries."""
+    pytest.importorskip("jsbsim")
+    import flightsym
+    from flightsym.linearize import stability_derivatives
+
+    model = flightsym.load_model("jsbsim:c172x")
+    assert "flap" in model.metadata["secondary_inputs"]
+    result = flightsym.trim(model, "level", speed=160.0, altitude=4000.0)
+    assert result.success and result.inputs["flap"] == 0.0
+    assert "flap" not in result.diagnostics.unknowns
+    sd = stability_derivatives(model, result)
+    assert sd["M_alpha"] < 0 and sd["L_p"] < 0 and sd["N_r"] < 0  # a stable light aircraft
