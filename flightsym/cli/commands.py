@@ -15,6 +15,10 @@ from flightsym.cli.format import print_table
 __all__ = [
     "BadArguments",
     "parse_assignments",
+    "parse_roles",
+    "condition_arguments",
+    "add_point_arguments",
+    "trim_from_arguments",
     "emit_json",
     "register_models",
     "register_info",
@@ -44,6 +48,75 @@ def parse_assignments(items: list[str] | None, what: str) -> dict[str, float]:
             raise BadArguments(f"{what} {name} given twice")
         out[name] = number
     return out
+
+
+def parse_roles(items: list[str] | None) -> dict[str, str]:
+    """``["speed=VT"]`` -> ``{"speed": "VT"}`` (``--role`` overrides); malformed items raise :class:`BadArguments`."""
+    out: dict[str, str] = {}
+    for item in items or []:
+        role, sep, name = item.partition("=")
+        if not sep or not role.strip() or not name.strip():
+            raise BadArguments(f"--role {item!r} must have the form ROLE=SIGNAL")
+        out[role.strip()] = name.strip()
+    return out
+
+
+def condition_arguments(condition: str, items: list[str] | None) -> dict[str, Any]:
+    """The ``--set`` condition arguments, validated (the spin axis must be 1, 2 or 3)."""
+    args: dict[str, Any] = dict(parse_assignments(items, "--set"))
+    if condition == "spin" and "axis" in args:
+        axis = args["axis"]
+        if not float(axis).is_integer() or int(axis) not in (1, 2, 3):
+            raise BadArguments(f"--set axis={axis}: the spin axis must be 1, 2 or 3")
+        args["axis"] = int(axis)
+    return args
+
+
+def add_point_arguments(p: argparse.ArgumentParser, *, condition_required: bool = True) -> None:
+    """``MODEL --condition NAME [--set ARG=VALUE]... [--param NAME=VALUE]... [--role ROLE=SIGNAL]... [--json]``."""
+    p.add_argument("model", help="bundled model name (or jsbsim:NAME)")
+    p.add_argument(
+        "--condition",
+        required=condition_required,
+        help="trim condition: level, climb, turn, pullup, roll or spin",
+    )
+    p.add_argument(
+        "--set", action="append", metavar="ARG=VALUE", help="condition argument (model units, rad)"
+    )
+    p.add_argument("--param", action="append", metavar="NAME=VALUE", help="parameter override")
+    p.add_argument("--role", action="append", metavar="ROLE=SIGNAL", help="signal role override")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+
+
+def trim_from_arguments(
+    args: argparse.Namespace, *, model: Any = None, raise_on_failure: bool = True, **options: Any
+) -> tuple[Any, Any]:
+    """Load ``args.model`` (unless ``model`` is given), validate the overrides and trim it at ``args.condition``.
+
+    Unknown parameter names, conditions and condition arguments are argument errors (exit 2) raised before
+    any computation; ``options`` go to :func:`flightsym.trim.trim`.
+    """
+    from flightsym.trim import trim
+    from flightsym.trim.conditions import condition_function
+
+    condition_function(args.condition)
+    cond_args = condition_arguments(args.condition, args.set)
+    params = parse_assignments(args.param, "--param")
+    roles = parse_roles(getattr(args, "role", None))
+    if model is None:
+        model = library.load_model(args.model)
+    for name in params:
+        model.parameters.index(name)
+    result = trim(
+        model,
+        args.condition,
+        parameters=params or None,
+        roles=roles or None,
+        raise_on_failure=raise_on_failure,
+        **options,
+        **cond_args,
+    )
+    return model, result
 
 
 def emit_json(obj: dict[str, Any]) -> None:

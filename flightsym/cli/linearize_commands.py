@@ -11,36 +11,10 @@ from typing import Any
 
 import numpy as np
 
-from flightsym import library
-from flightsym.cli.commands import emit_json, parse_assignments
+from flightsym.cli.commands import add_point_arguments, emit_json, trim_from_arguments
 from flightsym.cli.format import fmt, print_table
 
 __all__ = ["register_linearize", "register_derivatives", "register_modes"]
-
-
-def _common(p: argparse.ArgumentParser) -> None:
-    p.add_argument("model", help="bundled model name")
-    p.add_argument(
-        "--condition", required=True, help="trim condition (level, climb, turn, pullup, roll, spin)"
-    )
-    p.add_argument(
-        "--set", action="append", metavar="ARG=VALUE", help="trim condition argument (model units, rad)"
-    )
-    p.add_argument("--param", action="append", metavar="NAME=VALUE", help="parameter override")
-    p.add_argument("--json", action="store_true", help="print one JSON object")
-
-
-def _trimmed(args: argparse.Namespace) -> tuple[Any, Any]:
-    """Load the model, apply parameters and trim it (flightsym.trim imported lazily)."""
-    sets = parse_assignments(args.set, "--set")
-    params = parse_assignments(args.param, "--param")
-    model = library.load_model(args.model)
-    for name in params:
-        model.parameters.index(name)  # unknown parameter names are argument errors
-    from flightsym.trim import trim
-
-    result = trim(model, args.condition, parameters=params or None, **sets)
-    return model, result
 
 
 def _modes_json(lin: Any) -> tuple[list[list[float]], list[dict[str, Any]]]:
@@ -67,12 +41,12 @@ def register_linearize(sub: Any) -> None:
         description="Trim a bundled model and print its exact linearization.",
         epilog="example: flightsym linearize f16 --condition level --set speed=502 --set altitude=0",
     )
-    _common(p)
+    add_point_arguments(p)
 
     def run(args: argparse.Namespace) -> int:
         from flightsym.linearize import linearize
 
-        model, result = _trimmed(args)
+        model, result = trim_from_arguments(args)
         lin = linearize(model, result)
         eig, modes = _modes_json(lin)
         if args.json:
@@ -126,7 +100,7 @@ def register_derivatives(sub: Any) -> None:
         help="stability and control derivatives at a trim point",
         description="Trim a bundled model and print its stability and control derivatives.",
     )
-    _common(p)
+    add_point_arguments(p)
     p.add_argument(
         "--axes", choices=("stability", "body"), default="stability", help="axes of the derivatives"
     )
@@ -134,7 +108,7 @@ def register_derivatives(sub: Any) -> None:
     def run(args: argparse.Namespace) -> int:
         from flightsym.linearize import stability_derivatives
 
-        model, result = _trimmed(args)
+        model, result = trim_from_arguments(args)
         sd = stability_derivatives(model, result, axes=args.axes)
         if args.json:
             emit_json(
@@ -169,12 +143,12 @@ def register_modes(sub: Any) -> None:
         help="modes (eigenvalues, wn, zeta, identification) at a trim point",
         description="Trim a bundled model and print its identified modes.",
     )
-    _common(p)
+    add_point_arguments(p)
 
     def run(args: argparse.Namespace) -> int:
         from flightsym.linearize import linearize, modal_analysis
 
-        model, result = _trimmed(args)
+        model, result = trim_from_arguments(args)
         lin = linearize(model, result)
         ma = modal_analysis(lin)
         if args.json:

@@ -17,7 +17,7 @@ import argparse
 import sys
 from typing import Any
 
-from flightsym.cli.commands import BadArguments, emit_json, parse_assignments
+from flightsym.cli.commands import BadArguments, condition_arguments, emit_json, parse_assignments
 
 __all__ = ["register_regress"]
 
@@ -58,7 +58,6 @@ def _quantities(text: str) -> tuple[str, ...]:
 
 
 def _save(args: argparse.Namespace) -> int:
-    from flightsym.cli.trim_commands import _condition_args
     from flightsym.regress import QUANTITIES, PointSpec, save_points
 
     if args.model is None:
@@ -75,7 +74,7 @@ def _save(args: argparse.Namespace) -> int:
             PointSpec(
                 args.model,
                 args.condition,
-                _condition_args(args.condition, args.set),
+                condition_arguments(args.condition, args.set),
                 parse_assignments(args.param, "--param"),
                 _quantities(args.quantities) if args.quantities else QUANTITIES,
                 args.axes,

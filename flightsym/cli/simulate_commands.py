@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 
 from flightsym import library
-from flightsym.cli.commands import BadArguments, emit_json, parse_assignments
+from flightsym.cli.commands import BadArguments, emit_json, parse_assignments, trim_from_arguments
 from flightsym.cli.format import fmt, print_table
 
 __all__ = ["register_simulate", "simulation_record", "write_simulation"]
@@ -115,14 +115,7 @@ def _run(args: argparse.Namespace) -> int:
     for name in inputs:
         model.inputs.index(name)
     if args.condition:
-        from flightsym.cli.trim_commands import _condition_args
-        from flightsym.trim import trim
-        from flightsym.trim.conditions import condition_function
-
-        condition_function(args.condition)
-        result = trim(
-            model, args.condition, parameters=params or None, **_condition_args(args.condition, args.set)
-        )
+        _, result = trim_from_arguments(args, model=model)
         x0 = {**result.states, **initial}
         u = {**result.inputs, **inputs}
     else:

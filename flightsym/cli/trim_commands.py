@@ -26,30 +26,18 @@ from typing import Any
 import numpy as np
 
 from flightsym import library
-from flightsym.cli.commands import BadArguments, emit_json, parse_assignments
+from flightsym.cli.commands import (
+    BadArguments,
+    add_point_arguments,
+    condition_arguments,
+    emit_json,
+    parse_assignments,
+    parse_roles,
+    trim_from_arguments,
+)
 from flightsym.cli.format import print_table
 
 __all__ = ["register_trim", "register_sweep", "parse_grid"]
-
-
-def _roles(items: list[str] | None) -> dict[str, str]:
-    out: dict[str, str] = {}
-    for item in items or []:
-        role, sep, name = item.partition("=")
-        if not sep or not role.strip() or not name.strip():
-            raise BadArguments(f"--role {item!r} must have the form ROLE=SIGNAL")
-        out[role.strip()] = name.strip()
-    return out
-
-
-def _condition_args(condition: str, items: list[str] | None) -> dict[str, Any]:
-    args: dict[str, Any] = dict(parse_assignments(items, "--set"))
-    if condition == "spin" and "axis" in args:
-        axis = args["axis"]
-        if not float(axis).is_integer() or int(axis) not in (1, 2, 3):
-            raise BadArguments(f"--set axis={axis}: the spin axis must be 1, 2 or 3")
-        args["axis"] = int(axis)
-    return args
 
 
 def _clean(d: dict[str, float]) -> dict[str, float | None]:
@@ -64,38 +52,16 @@ def register_trim(sub: Any) -> None:
         description="Find an operating point of a bundled model (states, inputs, outputs) at a condition.",
         epilog="example: flightsym trim f16 --condition level --set speed=502 --set altitude=0 --param xcg=0.35 --json",
     )
-    p.add_argument("model", help="bundled model name")
-    p.add_argument("--condition", required=True, help="level, climb, turn, pullup, roll or spin")
-    p.add_argument(
-        "--set", action="append", metavar="ARG=VALUE", help="condition argument (model units, rad)"
-    )
-    p.add_argument("--param", action="append", metavar="NAME=VALUE", help="parameter override")
-    p.add_argument("--role", action="append", metavar="ROLE=SIGNAL", help="signal role override")
+    add_point_arguments(p)
     p.add_argument("--tol", type=float, default=None, help="residual tolerance (model units)")
-    p.add_argument("--json", action="store_true", help="print one JSON object")
 
     def run(args: argparse.Namespace) -> int:
-        from flightsym.trim import trim
-        from flightsym.trim.conditions import condition_function
         from flightsym.trim.solver import DEFAULT_TOL
 
-        condition_function(args.condition)
-        cond_args = _condition_args(args.condition, args.set)
-        params = parse_assignments(args.param, "--param")
-        roles = _roles(args.role)
         tol = DEFAULT_TOL if args.tol is None else args.tol
         if not (math.isfinite(tol) and tol > 0):
             raise BadArguments(f"--tol must be a positive number, got {args.tol}")
-        model = library.load_model(args.model)
-        result = trim(
-            model,
-            args.condition,
-            parameters=params,
-            roles=roles or None,
-            tol=tol,
-            raise_on_failure=False,
-            **cond_args,
-        )
+        model, result = trim_from_arguments(args, raise_on_failure=False, tol=tol)
         if args.json:
             obj = result.as_dict()
             units = model.units()
@@ -226,7 +192,7 @@ def register_sweep(sub: Any) -> None:
 
         condition_function(args.condition)
         grid = parse_grid(args.grid)
-        fixed = _condition_args(args.condition, args.set)
+        fixed = condition_arguments(args.condition, args.set)
         params = parse_assignments(args.param, "--param")
         out = Path(args.output)
         if out.suffix.lower() not in (".json", ".csv"):
@@ -246,7 +212,7 @@ def register_sweep(sub: Any) -> None:
                 grid,
                 fixed=fixed,
                 parameters=params,
-                roles=_roles(args.role) or None,
+                roles=parse_roles(args.role) or None,
                 executor=executor,
                 parallel_threshold=10**12,
                 progress=not args.json and None,
