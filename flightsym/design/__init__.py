@@ -13,6 +13,17 @@ This layer consumes linear plants and produces designs with python-control; it n
 """
 
 from flightsym.design._common import ClosedLoopSimulation, LoopMargins, loop_margins
+from flightsym.design.ascent import (
+    AscentAutopilotDesign,
+    AscentSchedulePoint,
+    AscentSimulation,
+    OneMinusCosineGust,
+    ascent_pd_law,
+    design_ascent_autopilot,
+    pitch_pd_gains,
+    simulate_ascent,
+    vertical_ascent_nominal,
+)
 from flightsym.design.lqr import LQRDesign, lqr_design, simulate_state_feedback, state_feedback_law
 from flightsym.design.roll import (
     RollAutopilotDesign,
@@ -61,4 +72,13 @@ __all__ = [
     "tvc_stability_conditions",
     "TimeVaryingGain",
     "tvlqr",
+    "AscentAutopilotDesign",
+    "AscentSchedulePoint",
+    "AscentSimulation",
+    "OneMinusCosineGust",
+    "ascent_pd_law",
+    "design_ascent_autopilot",
+    "pitch_pd_gains",
+    "simulate_ascent",
+    "vertical_ascent_nominal",
 ]

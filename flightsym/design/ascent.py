@@ -360,7 +360,9 @@ class AscentSchedulePoint:
     @property
     def gain_margin_high_db(self) -> float:
         """``20 log10(gain_margin_high)`` [dB] (``inf`` when no gain increase destabilizes)."""
-        return math.inf if not math.isfinite(self.gain_margin_high) else 20.0 * math.log10(self.gain_margin_high)
+        return (
+            math.inf if not math.isfinite(self.gain_margin_high) else 20.0 * math.log10(self.gain_margin_high)
+        )
 
     @property
     def phase_margin(self) -> float:
@@ -534,8 +536,9 @@ def _all_gain_margins(A: np.ndarray, B: np.ndarray, K: np.ndarray) -> tuple[floa
     return (float(below.max()) if below.size else 0.0, float(above.min()) if above.size else math.inf)
 
 
-def _schedule_point(lt: Any, t: float, ix: list[int], iu: int, omega_n: float, zeta: float, xn: np.ndarray,
-                    qbar: float) -> AscentSchedulePoint:
+def _schedule_point(
+    lt: Any, t: float, ix: list[int], iu: int, omega_n: float, zeta: float, xn: np.ndarray, qbar: float
+) -> AscentSchedulePoint:
     A_full = np.asarray(lt.A_at(t), float)
     B_full = np.asarray(lt.B_at(t), float)
     A = A_full[np.ix_(ix, ix)]
@@ -584,6 +587,7 @@ def design_ascent_autopilot(
     gimbal: str = "mu",
     gust: OneMinusCosineGust | None = None,
     simulate_open_loop: bool = True,
+    simulation_span: tuple[float, float] | None = None,
     n_samples: int = 401,
     rtol: float = 1e-8,
     atol: float = 1e-9,
@@ -609,6 +613,8 @@ def design_ascent_autopilot(
         When given, simulate the closed loop (and, with ``simulate_open_loop``, ``mu = 0``) through it over
         the schedule's span.
     simulate_open_loop : bool
+    simulation_span : (float, float) [s], optional
+        Start and end of the simulations (default the schedule's span), inside the nominal.
     n_samples : int
         Output samples of the simulations.
     rtol, atol : float
@@ -622,8 +628,13 @@ def design_ascent_autopilot(
         raise SpecificationError(f"gust must be a OneMinusCosineGust, got {type(gust).__name__}")
     if nominal is None:
         nominal = vertical_ascent_nominal(model)
-    if getattr(nominal, "model", None) is None or nominal.model.name != model.name:
-        raise SpecificationError("nominal must be a Trajectory of the same model")
+    nm = getattr(nominal, "model", None)
+    if nm is None or (nm.name, nm.states.names, nm.parameters.names) != (
+        model.name,
+        model.states.names,
+        model.parameters.names,
+    ):
+        raise SpecificationError("nominal must be a Trajectory of the same model (name, states, parameters)")
     ts = np.asarray(nominal.t, float)
     if schedule_times is None:
         schedule_times = np.arange(ts[0], ts[-1] + 1e-9, 10.0)
@@ -670,7 +681,14 @@ def design_ascent_autopilot(
     )
     if gust is None:
         return design
-    span = np.linspace(tk[0], tk[-1], int(n_samples))
+    t_a, t_b = (tk[0], tk[-1]) if simulation_span is None else (float(v) for v in simulation_span)
+    if not t_b > t_a:
+        raise SpecificationError(
+            f"simulation_span must be (start, end) with end > start, got {simulation_span}"
+        )
+    if isinstance(n_samples, bool) or not isinstance(n_samples, (int, np.integer)) or n_samples < 2:
+        raise SpecificationError(f"n_samples must be an integer >= 2, got {n_samples!r}")
+    span = np.linspace(t_a, t_b, int(n_samples))
     closed = simulate_ascent(model, design, gust, t=span, controlled=True, rtol=rtol, atol=atol)
     open_ = (
         simulate_ascent(model, design, gust, t=span, controlled=False, rtol=rtol, atol=atol)
@@ -678,7 +696,11 @@ def design_ascent_autopilot(
         else None
     )
     return AscentAutopilotDesign(
-        **{k: getattr(design, k) for k in design.__dataclass_fields__ if k not in ("closed_loop", "open_loop")},
+        **{
+            k: getattr(design, k)
+            for k in design.__dataclass_fields__
+            if k not in ("closed_loop", "open_loop")
+        },
         closed_loop=closed,
         open_loop=open_,
     )
@@ -744,6 +766,7 @@ def simulate_ascent(
     limit: float | None = None,
     rtol: float = 1e-8,
     atol: float = 1e-9,
+    max_step: float = 0.1,
 ) -> AscentSimulation:
     """Simulate the nonlinear model from the nominal state at ``t[0]`` through ``gust``.
 
@@ -760,13 +783,19 @@ def simulate_ascent(
         Gimbal limit (default the model's input bound).
     rtol, atol : float
         scipy ``DOP853`` tolerances.
+    max_step : float [s]
+        Largest integrator step: the flight is smooth for long stretches, and an explicit step grown over
+        them can jump across the clipped gimbal and the unstable pitch dynamics into non-finite trial states.
     """
+    max_step = _finite("max_step", max_step, positive=True)
     if not isinstance(gust, OneMinusCosineGust):
         raise SpecificationError(f"gust must be a OneMinusCosineGust, got {type(gust).__name__}")
     ts_nom = np.asarray(design.nominal.t, float)
     t = np.linspace(design.times[0], design.times[-1], 401) if t is None else np.asarray(t, float).reshape(-1)
     if t.size < 2 or t[0] < ts_nom[0] or t[-1] > ts_nom[-1]:
-        raise SpecificationError(f"simulation times must lie inside the nominal's span [{ts_nom[0]}, {ts_nom[-1]}]")
+        raise SpecificationError(
+            f"simulation times must lie inside the nominal's span [{ts_nom[0]}, {ts_nom[-1]}]"
+        )
     law = ascent_pd_law(model, design, limit=limit)
     lim = design.gimbal_limit if limit is None else float(limit)
     x0 = np.asarray(design.nominal.state_at(t[0]), float)
@@ -782,8 +811,16 @@ def simulate_ascent(
             return np.array([np.interp(tt, ts_nom, u_n[:, j]) for j in range(u_n.shape[1])])
 
     traj = simulate(
-        model, x0, u, t, nu=gust.disturbance(model), p=design.nominal.p, method="scipy-DOP853", rtol=rtol,
+        model,
+        x0,
+        u,
+        t,
+        nu=gust.disturbance(model),
+        p=design.nominal.p,
+        method="scipy-DOP853",
+        rtol=rtol,
         atol=atol,
+        max_step=max_step,
     )
     theta_n = np.interp(t, ts_nom, design.nominal.x[:, it])
     cmd = (
