@@ -41,11 +41,11 @@ from typing import Any
 import numpy as np
 
 from flightsym import _backend as B
+from flightsym import _validate as chk
 from flightsym.errors import (
     MissingSignalError,
     ModelDefinitionError,
     NonFiniteInputError,
-    OutOfRangeError,
     UnknownSignalError,
 )
 from flightsym.tables import Table
@@ -98,17 +98,6 @@ DEFAULT_CONTROLS = ("de", "da", "dr")
 # ----------------------------------------------------------------------------------------------- checks
 
 
-def _check_positive(name: str, x: Any) -> None:
-    """For numeric ``x``: finite and > 0 everywhere (symbolic values are not checked)."""
-    if B.is_symbolic(x):
-        return
-    arr = np.asarray(x, dtype=float)
-    if not np.all(np.isfinite(arr)):
-        raise NonFiniteInputError(f"{name} must be finite")
-    if np.any(arr <= 0.0):
-        raise OutOfRangeError(f"{name} must be > 0, got {arr.ravel()[np.argmax(arr.ravel() <= 0)]!r}")
-
-
 def _check_finite(name: str, x: Any) -> None:
     if B.is_symbolic(x):
         return
@@ -155,9 +144,9 @@ def nondimensional_rates(p: Any, q: Any, r: Any, airspeed: Any, b: Any, c: Any) 
     p_hat, q_hat, r_hat : ndarray or casadi scalar
         Dimensionless rates.
     """
-    _check_positive("airspeed", airspeed)
-    _check_positive("reference span b", b)
-    _check_positive("reference chord c", c)
+    chk.positive("airspeed", airspeed)
+    chk.positive("reference span b", b)
+    chk.positive("reference chord c", c)
     return p * b / (2 * airspeed), q * c / (2 * airspeed), r * b / (2 * airspeed)
 
 
@@ -177,7 +166,7 @@ def force_wind_from_coefficients(qbar: Any, S: Any, CD: Any, CY: Any, CL: Any) -
     -------
     F_w : ndarray, shape (..., 3), or casadi 3x1
     """
-    _check_positive("reference area S", S)
+    chk.positive("reference area S", S)
     qS = qbar * S
     return aero_force_wind(qS * CD, qS * CY, qS * CL)
 
@@ -218,9 +207,9 @@ def moment_body_from_coefficients(qbar: Any, S: Any, b: Any, c: Any, Cl: Any, Cm
     tau_b : ndarray, shape (..., 3), or casadi 3x1
         ``(L, M, N)`` [N m].
     """
-    _check_positive("reference area S", S)
-    _check_positive("reference span b", b)
-    _check_positive("reference chord c", c)
+    chk.positive("reference area S", S)
+    chk.positive("reference span b", b)
+    chk.positive("reference chord c", c)
     qS = qbar * S
     return B.vector([qS * b * Cl, qS * c * Cm, qS * b * Cn])
 

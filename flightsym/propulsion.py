@@ -18,10 +18,9 @@ from __future__ import annotations
 
 from typing import Any
 
-import numpy as np
-
 from flightsym import _backend as B
-from flightsym.errors import NonFiniteInputError, OutOfRangeError, ShapeError
+from flightsym import _validate as chk
+from flightsym.errors import ShapeError
 
 __all__ = [
     "STANDARD_GRAVITY",
@@ -35,17 +34,6 @@ __all__ = [
 
 #: Standard acceleration of gravity used to define specific impulse [m/s^2].
 STANDARD_GRAVITY = 9.80665
-
-
-def _check_positive(name: str, x: Any) -> None:
-    if B.is_symbolic(x):
-        return
-    arr = np.asarray(x, dtype=float)
-    if not np.all(np.isfinite(arr)):
-        raise NonFiniteInputError(f"{name} must be finite")
-    if np.any(arr <= 0.0):
-        bad = arr.ravel()[np.argmax(arr.ravel() <= 0.0)]
-        raise OutOfRangeError(f"{name} must be > 0, got {float(bad)!r}")
 
 
 def _vector3(name: str, v: Any) -> list:
@@ -130,7 +118,7 @@ def mass_rate(T: Any, v_e: Any) -> Any:
     NonFiniteInputError
         Numeric ``v_e`` NaN or infinite.
     """
-    _check_positive("exhaust speed v_e", v_e)
+    chk.positive("exhaust speed v_e", v_e)
     return -T / v_e
 
 
@@ -144,8 +132,8 @@ def exhaust_velocity_from_isp(isp: Any, g0: Any = STANDARD_GRAVITY) -> Any:
     g0 : array_like or casadi.SX/MX
         Standard gravity used in the definition of ``isp`` [m/s^2], > 0.
     """
-    _check_positive("specific impulse isp", isp)
-    _check_positive("standard gravity g0", g0)
+    chk.positive("specific impulse isp", isp)
+    chk.positive("standard gravity g0", g0)
     return g0 * isp
 
 

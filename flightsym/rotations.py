@@ -39,9 +39,9 @@ from typing import Any
 import numpy as np
 
 from flightsym import _backend as B
+from flightsym import _validate as chk
 from flightsym.errors import (
     GimbalLockWarning,
-    NonFiniteInputError,
     RotationError,
     ShapeError,
     SingularityError,
@@ -136,30 +136,10 @@ def _vector(v: Any, n: int, name: str) -> list:
         if len(v) != n:
             raise ShapeError(f"{name} must have {n} components, got {len(v)}")
         return list(v)
-    try:
-        arr = np.asarray(v, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise ShapeError(f"{name} must be a numeric array of shape (..., {n}), got {v!r}") from exc
+    arr = chk.real(name, v)
     if arr.ndim == 0 or arr.shape[-1] != n:
         raise ShapeError(f"{name} must have shape (..., {n}), got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)):
-        raise NonFiniteInputError(f"{name} contains NaN or infinite values")
-    return B.components(arr, n)
-
-
-def _scalar(x: Any, name: str) -> Any:
-    """Validated scalar (numpy array of any shape, or a 1x1 CasADi expression)."""
-    if B.is_symbolic(x):
-        if tuple(x.shape) != (1, 1):
-            raise ShapeError(f"{name} must be a scalar, got a CasADi object of shape {x.shape}")
-        return x
-    try:
-        arr = np.asarray(x, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise ShapeError(f"{name} must be numeric, got {x!r}") from exc
-    if not np.all(np.isfinite(arr)):
-        raise NonFiniteInputError(f"{name} contains NaN or infinite values")
-    return arr
+    return B.components(chk.finite(name, arr), n)
 
 
 def _matrix3(C: Any, name: str) -> Any:
@@ -168,15 +148,10 @@ def _matrix3(C: Any, name: str) -> Any:
         if tuple(C.shape) != (3, 3):
             raise ShapeError(f"{name} must be a 3x3 matrix, got a CasADi object of shape {C.shape}")
         return C
-    try:
-        arr = np.asarray(C, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise ShapeError(f"{name} must be a numeric array of shape (..., 3, 3), got {C!r}") from exc
+    arr = chk.real(name, C)
     if arr.ndim < 2 or arr.shape[-2:] != (3, 3):
         raise ShapeError(f"{name} must have shape (..., 3, 3), got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)):
-        raise NonFiniteInputError(f"{name} contains NaN or infinite values")
-    return arr
+    return chk.finite(name, arr)
 
 
 def _rotation_defects(C: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -664,7 +639,7 @@ def quat_from_axis_angle(e: Any, Phi: Any, *, tol: float = ORTHOGONALITY_TOL) ->
         Principal angle [rad].
     """
     e1, e2, e3 = _unit_axis(e, tol)
-    Phi = _scalar(Phi, "Phi")
+    Phi = chk.scalar("Phi", Phi)
     s, c = B.sin(0.5 * Phi), B.cos(0.5 * Phi)
     return _canonical(e1 * s, e2 * s, e3 * s, c + 0 * e1)
 
@@ -687,7 +662,7 @@ def dcm_from_axis_angle(e: Any, Phi: Any, *, tol: float = ORTHOGONALITY_TOL) -> 
     numpy.ndarray (..., 3, 3) or CasADi 3x3
     """
     e1, e2, e3 = _unit_axis(e, tol)
-    Phi = _scalar(Phi, "Phi")
+    Phi = chk.scalar("Phi", Phi)
     c, s = B.cos(Phi), B.sin(Phi)
     v = 1 - c
     return B.matrix(

@@ -52,7 +52,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from flightsym import _backend as B
-from flightsym.environment._checks import check_finite, check_positive
+from flightsym import _validate as chk
 from flightsym.errors import ExtrapolationWarning, OutOfRangeError
 from flightsym.units import SI, UnitSystem, get_unit_system
 
@@ -171,7 +171,7 @@ def geopotential_altitude(z: Any, units: UnitSystem | str = SI) -> Any:
     units : unit system of ``z`` and of the result (default SI)
     """
     r0 = R0_GEOPOTENTIAL / get_unit_system(units).length_in_m
-    check_finite("z", z)
+    chk.finite("z", z)
     return r0 * z / (r0 + z)
 
 
@@ -179,7 +179,7 @@ def geometric_altitude(H: Any, units: UnitSystem | str = SI) -> Any:
     """Geometric altitude ``z = r0 H / (r0 - H)`` from geopotential altitude ``H`` (inverse of
     :func:`geopotential_altitude`)."""
     r0 = R0_GEOPOTENTIAL / get_unit_system(units).length_in_m
-    check_finite("H", H)
+    chk.finite("H", H)
     return r0 * H / (r0 - H)
 
 
@@ -300,7 +300,7 @@ class StandardAtmosphere1976:
     # -- evaluation ---------------------------------------------------------------------------------------
 
     def _altitude_si(self, h: Any) -> Any:
-        check_finite("altitude h", h)
+        chk.finite("altitude h", h)
         if not B.is_symbolic(h):
             lo, hi = self.altitude_range
             arr = np.asarray(h, dtype=float)
@@ -399,7 +399,7 @@ def exponential_density(h: Any, rho0: Any, scale_height: Any) -> Any:
     -------
     Density [mass/length^3], in the units of ``rho0``.
     """
-    check_finite("h", h)
-    check_positive("rho0", rho0, "mass/length^3")
-    check_positive("scale_height", scale_height, "length")
+    chk.finite("h", h)
+    chk.positive("rho0", rho0, "mass/length^3")
+    chk.positive("scale_height", scale_height, "length")
     return rho0 * B.exp(-B.as_array(h) / scale_height)

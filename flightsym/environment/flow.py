@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 
 from flightsym import _backend as B
-from flightsym.environment._checks import check_finite, check_nonnegative, check_positive
+from flightsym import _validate as chk
 from flightsym.errors import ModelDefinitionError
 
 __all__ = [
@@ -58,8 +58,8 @@ def mach(V: Any, a: Any) -> Any:
     V : airspeed [length/s], >= 0
     a : speed of sound [length/s], > 0
     """
-    check_nonnegative("V", V, "length/s")
-    check_positive("a", a, "length/s")
+    chk.nonnegative("V", V, "length/s")
+    chk.positive("a", a, "length/s")
     return B.as_array(V) / a
 
 
@@ -73,10 +73,10 @@ def reynolds(rho: Any, V: Any, L: Any, mu: Any) -> Any:
     L : characteristic length [length], > 0
     mu : dynamic viscosity [mass/(length s)], > 0
     """
-    check_nonnegative("rho", rho, "mass/length^3")
-    check_nonnegative("V", V, "length/s")
-    check_positive("L", L, "length")
-    check_positive("mu", mu, "mass/(length s)")
+    chk.nonnegative("rho", rho, "mass/length^3")
+    chk.nonnegative("V", V, "length/s")
+    chk.positive("L", L, "length")
+    chk.positive("mu", mu, "mass/(length s)")
     return B.as_array(rho) * V * L / mu
 
 
@@ -88,8 +88,8 @@ def knudsen(mean_free_path: Any, L: Any) -> Any:
     mean_free_path : mean free path of the gas molecules [length], > 0
     L : characteristic length [length], > 0
     """
-    check_positive("mean_free_path", mean_free_path, "length")
-    check_positive("L", L, "length")
+    chk.positive("mean_free_path", mean_free_path, "length")
+    chk.positive("L", L, "length")
     return B.as_array(mean_free_path) / L
 
 
@@ -101,8 +101,8 @@ def dynamic_pressure(rho: Any, V: Any) -> Any:
     rho : density [mass/length^3], >= 0
     V : airspeed [length/s] (its sign does not matter)
     """
-    check_nonnegative("rho", rho, "mass/length^3")
-    check_finite("V", V)
+    chk.nonnegative("rho", rho, "mass/length^3")
+    chk.finite("V", V)
     return 0.5 * B.as_array(rho) * V * V
 
 
@@ -111,7 +111,7 @@ def _classify(name: str, value: Any, bounds: Sequence[float], names: Sequence[st
         raise ModelDefinitionError(
             f"{name}: the regime classification is numeric only and cannot take a CasADi expression"
         )
-    check_nonnegative(name, value)
+    chk.nonnegative(name, value)
     b = np.asarray(bounds, dtype=float)
     if b.ndim != 1 or b.size != len(names) - 1 or np.any(np.diff(b) <= 0) or np.any(b <= 0):
         raise ModelDefinitionError(

@@ -30,7 +30,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from flightsym import _backend as B
-from flightsym.environment._checks import check_finite, check_positive, vector3
+from flightsym import _validate as chk
 from flightsym.errors import SingularityError
 from flightsym.rotations import C2, C3
 
@@ -93,8 +93,8 @@ def C_LH(delta: Any, lam: Any) -> Any:
     -------
     3x3 rotation matrix (numpy ``(..., 3, 3)`` or CasADi ``3 x 3``).
     """
-    check_finite("delta", delta)
-    check_finite("lam", lam)
+    chk.finite("delta", delta)
+    chk.finite("lam", lam)
     return B.matmul(C2(-delta), C3(lam))
 
 
@@ -134,7 +134,7 @@ def velocity_to_speed_angles(v_LH: Any) -> tuple[Any, Any, Any]:
 
     ``phi`` is in [-pi/2, pi/2] and ``psi`` in (-pi, pi]; ``psi`` is undefined for vertical flight (then 0).
     """
-    up, east, north = vector3("v_LH", v_LH)
+    up, east, north = B.components(chk.vector3("v_LH", v_LH), 3)
     horizontal = B.sqrt(east * east + north * north)
     return B.sqrt(up * up + east * east + north * north), B.arctan2(up, horizontal), B.arctan2(east, north)
 
@@ -159,7 +159,7 @@ def inertial_velocity_local_horizon(v_LH: Any, r: Any, delta: Any, rotation_rate
     delta : latitude [rad]
     rotation_rate : planet rotation rate Omega [rad/s]
     """
-    up, east, north = vector3("v_LH", v_LH)
+    up, east, north = B.components(chk.vector3("v_LH", v_LH), 3)
     return B.vector([up, east + rotation_rate * r * B.cos(delta), north])
 
 
@@ -189,8 +189,8 @@ def spherical_kinematics(r: Any, delta: Any, v: Any, phi: Any, psi: Any) -> Sphe
         For numeric input at a pole (|cos(delta)| < 1e-12), where the longitude rate is undefined.
         CasADi input is not checked (the expression divides by cos(delta)).
     """
-    check_positive("r", r, "length")
-    check_finite("delta", delta)
+    chk.positive("r", r, "length")
+    chk.finite("delta", delta)
     cd = B.cos(delta)
     if not B.is_symbolic(cd) and np.any(np.abs(cd) < _POLE_TOLERANCE):
         raise SingularityError(
@@ -209,15 +209,15 @@ def spherical_to_planet_fixed(r: Any, delta: Any, lam: Any) -> Any:
 def planet_fixed_to_spherical(r_P: Any) -> SphericalPosition:
     """Spherical coordinates (r, delta, lam) of a planet-fixed position vector (inverse of
     :func:`spherical_to_planet_fixed`); the longitude is undefined on the polar axis (then 0)."""
-    x, y, z = vector3("r_P", r_P)
+    x, y, z = B.components(chk.vector3("r_P", r_P), 3)
     rho = B.sqrt(x * x + y * y)
     return SphericalPosition(B.sqrt(x * x + y * y + z * z), B.arctan2(z, rho), B.arctan2(y, x))
 
 
 def _earth_angle(t: Any, rotation_rate: Any, theta0: Any) -> Any:
-    check_finite("t", t)
-    check_finite("rotation_rate", rotation_rate)
-    check_finite("theta0", theta0)
+    chk.finite("t", t)
+    chk.finite("rotation_rate", rotation_rate)
+    chk.finite("theta0", theta0)
     return theta0 + rotation_rate * t
 
 
@@ -239,13 +239,13 @@ def planet_fixed_to_inertial(r_P: Any, t: Any, rotation_rate: Any, theta0: Any =
     rotation_rate : planet rotation rate Omega [rad/s]
     theta0 : rotation angle of the planet-fixed frame at t = 0 [rad]
     """
-    vector3("r_P", r_P)
+    chk.vector3("r_P", r_P)
     return B.matvec(B.transpose(C3(_earth_angle(t, rotation_rate, theta0))), r_P)
 
 
 def inertial_to_planet_fixed(r_I: Any, t: Any, rotation_rate: Any, theta0: Any = 0.0) -> Any:
     """Planet-fixed components of an inertial position at time ``t``: ``r_P = C3(theta0 + Omega t) r_I``."""
-    vector3("r_I", r_I)
+    chk.vector3("r_I", r_I)
     return B.matvec(C3(_earth_angle(t, rotation_rate, theta0)), r_I)
 
 
@@ -256,8 +256,8 @@ def velocity_planet_fixed_to_inertial(
 
     ``v_I = C3(theta0 + Omega t)^T (v_P + Omega K x r_P)``, the transport theorem behind eq. (2.53).
     """
-    rc = vector3("r_P", r_P)
-    vc = vector3("v_P", v_P)
+    rc = B.components(chk.vector3("r_P", r_P), 3)
+    vc = B.components(chk.vector3("v_P", v_P), 3)
     w = _omega_cross(rotation_rate, rc)
     v_abs = B.vector([vc[i] + w[i] for i in range(3)])
     return B.matvec(B.transpose(C3(_earth_angle(t, rotation_rate, theta0))), v_abs)
@@ -270,8 +270,8 @@ def velocity_inertial_to_planet_fixed(
 
     ``v_P = C3 v_I - Omega K x r_P`` with ``r_P = C3 r_I`` and ``C3 = C3(theta0 + Omega t)``.
     """
-    vector3("r_I", r_I)
-    vector3("v_I", v_I)
+    chk.vector3("r_I", r_I)
+    chk.vector3("v_I", v_I)
     C = C3(_earth_angle(t, rotation_rate, theta0))
     rc = B.components(B.matvec(C, r_I), 3)
     vc = B.components(B.matvec(C, v_I), 3)

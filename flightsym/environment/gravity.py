@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from flightsym import _backend as B
-from flightsym.environment._checks import check_finite, check_positive, vector3
+from flightsym import _validate as chk
 from flightsym.errors import ModelDefinitionError, SingularityError
 
 __all__ = [
@@ -57,8 +57,8 @@ def gravity_inverse_square(r_vec: Any, mu: Any) -> Any:
     -------
     Acceleration vector [length/s^2] in the same axes as ``r_vec``.
     """
-    comps = vector3("r_vec", r_vec)
-    check_positive("mu", mu, "length^3/s^2")
+    comps = B.components(chk.vector3("r_vec", r_vec), 3)
+    chk.positive("mu", mu, "length^3/s^2")
     r2 = _radius_squared("r_vec", comps)
     k = -mu / (r2 * B.sqrt(r2))
     return B.vector([k * c for c in comps])
@@ -85,10 +85,10 @@ def gravity_j2(r_vec: Any, mu: Any, radius: Any, j2: Any) -> Any:
     -------
     Acceleration vector [length/s^2] in the axes of ``r_vec``.
     """
-    comps = vector3("r_vec", r_vec)
-    check_positive("mu", mu, "length^3/s^2")
-    check_positive("radius", radius, "length")
-    check_finite("j2", j2)
+    comps = B.components(chk.vector3("r_vec", r_vec), 3)
+    chk.positive("mu", mu, "length^3/s^2")
+    chk.positive("radius", radius, "length")
+    chk.finite("j2", j2)
     x, y, z = comps
     r2 = _radius_squared("r_vec", comps)
     r = B.sqrt(r2)
@@ -104,10 +104,10 @@ def gravity_potential_j2(r_vec: Any, mu: Any, radius: Any, j2: Any) -> Any:
     ``V = (mu / r) [1 - J2 (R / r)^2 (3 z^2 / r^2 - 1) / 2]`` [length^2/s^2]; parameters as in
     :func:`gravity_j2`.
     """
-    comps = vector3("r_vec", r_vec)
-    check_positive("mu", mu, "length^3/s^2")
-    check_positive("radius", radius, "length")
-    check_finite("j2", j2)
+    comps = B.components(chk.vector3("r_vec", r_vec), 3)
+    chk.positive("mu", mu, "length^3/s^2")
+    chk.positive("radius", radius, "length")
+    chk.finite("j2", j2)
     r2 = _radius_squared("r_vec", comps)
     r = B.sqrt(r2)
     z = comps[2]
@@ -143,10 +143,10 @@ def gravity_local_horizon(r: Any, delta: Any, mu: Any, radius: Any = None, j2: A
     ModelDefinitionError
         If ``j2`` is non-zero (or symbolic) and ``radius`` is not given.
     """
-    check_positive("r", r, "length")
-    check_finite("delta", delta)
-    check_positive("mu", mu, "length^3/s^2")
-    check_finite("j2", j2)
+    chk.positive("r", r, "length")
+    chk.finite("delta", delta)
+    chk.positive("mu", mu, "length^3/s^2")
+    chk.finite("j2", j2)
     if radius is None:
         if B.is_symbolic(j2) or np.any(np.asarray(j2, dtype=float) != 0.0):
             raise ModelDefinitionError(
@@ -154,7 +154,7 @@ def gravity_local_horizon(r: Any, delta: Any, mu: Any, radius: Any = None, j2: A
             )
         radius = 1.0  # multiplies j2 == 0 only
     else:
-        check_positive("radius", radius, "length")
+        chk.positive("radius", radius, "length")
     s, c = B.sin(delta), B.cos(delta)
     g0 = mu / (r * r)
     e = j2 * (radius / r) ** 2

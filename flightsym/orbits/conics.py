@@ -26,8 +26,8 @@ from typing import Any
 import numpy as np
 
 from flightsym import _backend as B
+from flightsym import _validate as chk
 from flightsym.errors import OutOfRangeError
-from flightsym.orbits import _checks as chk
 
 __all__ = [
     "CONIC_TYPES",
@@ -59,6 +59,21 @@ E_TOL = 1e-10
 
 #: Default tolerance on ``|h| / (|r| |v|)`` (the cosine of the flight-path angle) for "rectilinear".
 H_TOL = 1e-10
+
+
+def _eccentricity(name: str, value: Any, *, below_one: bool = False, above_one: bool = False) -> Any:
+    """Eccentricity ``value`` checked (finite, >= 0, and in the requested conic range); CasADi passes through.
+
+    Shared by the orbit modules; raises :class:`OutOfRangeError` naming ``name``.
+    """
+    arr = chk.nonnegative(name, value)
+    if B.is_symbolic(arr):
+        return arr
+    if below_one and np.any(arr >= 1):
+        raise OutOfRangeError(f"{name} must be in [0, 1) (an ellipse), got {chk.show(arr[arr >= 1])}")
+    if above_one and np.any(arr <= 1):
+        raise OutOfRangeError(f"{name} must be > 1 (a hyperbola), got {chk.show(arr[arr <= 1])}")
+    return arr
 
 
 def angular_momentum(r: Any, v: Any) -> Any:
@@ -136,7 +151,7 @@ def semimajor_axis(p: Any, e: Any) -> Any:
     ``1 - e^2`` is formed as ``(1 - e)(1 + e)`` to keep its relative accuracy near ``e = 1``.
     """
     p = chk.nonnegative("p", p)
-    e = chk.eccentricity("e", e)
+    e = _eccentricity("e", e)
     with np.errstate(divide="ignore"):
         return p / ((1.0 - e) * (1.0 + e))
 
@@ -172,7 +187,7 @@ def orbit_radius(theta: Any, p: Any, e: Any) -> Any:
     """
     theta = chk.finite("theta", theta)
     p = chk.positive("p", p)
-    e = chk.eccentricity("e", e)
+    e = _eccentricity("e", e)
     denom = 1.0 + e * B.cos(theta)
     if not B.is_symbolic(denom) and np.any(denom <= 0):
         raise OutOfRangeError(
@@ -190,7 +205,7 @@ def flight_path_angle(theta: Any, e: Any) -> Any:
     unique (``-pi/2 < phi < pi/2``) and neither ``mu``, ``h`` nor ``v`` is needed.
     """
     theta = chk.finite("theta", theta)
-    e = chk.eccentricity("e", e)
+    e = _eccentricity("e", e)
     return B.arctan2(e * B.sin(theta), 1.0 + e * B.cos(theta))
 
 
@@ -207,7 +222,7 @@ def perifocal_velocity(theta: Any, p: Any, e: Any, mu: Any) -> Any:
     """
     theta = chk.finite("theta", theta)
     p = chk.positive("p", p)
-    e = chk.eccentricity("e", e)
+    e = _eccentricity("e", e)
     mu = chk.positive("mu", mu)
     k = B.sqrt(mu / p)
     return B.vector([-k * B.sin(theta), k * (e + B.cos(theta)), 0.0 * k * theta])
@@ -221,7 +236,7 @@ def radial_transverse_velocity(theta: Any, p: Any, e: Any, mu: Any) -> Any:
     """
     theta = chk.finite("theta", theta)
     p = chk.positive("p", p)
-    e = chk.eccentricity("e", e)
+    e = _eccentricity("e", e)
     mu = chk.positive("mu", mu)
     k = B.sqrt(mu / p)
     return B.vector([k * e * B.sin(theta), k * (1.0 + e * B.cos(theta))])
@@ -285,7 +300,7 @@ def classify_conic(e: Any, *, h_ratio: Any = None, e_tol: float = E_TOL, h_tol: 
     str or ndarray of str
         One of :data:`CONIC_TYPES`: a ``str`` for scalar input, else an array of the broadcast shape.
     """
-    e = chk.eccentricity("e", chk.numeric("e", e))
+    e = _eccentricity("e", chk.numeric("e", e))
     e_tol = float(chk.nonnegative("e_tol", e_tol))
     h_tol = float(chk.nonnegative("h_tol", h_tol))
     out = np.where(e < 1.0, "ellipse", "hyperbola").astype("<U11")

@@ -47,9 +47,9 @@ from typing import Any
 import numpy as np
 
 from flightsym import _backend as B
+from flightsym import _validate as chk
 from flightsym.errors import OutOfRangeError, SingularityError, SpecificationError
-from flightsym.orbits import _checks as chk
-from flightsym.orbits.conics import H_TOL, perifocal_position, perifocal_velocity
+from flightsym.orbits.conics import H_TOL, _eccentricity, perifocal_position, perifocal_velocity
 from flightsym.rotations import C1, C3
 
 __all__ = [
@@ -115,7 +115,7 @@ class OrbitalElements:
 
     def __post_init__(self) -> None:
         chk.positive("p", self.p)
-        chk.eccentricity("e", self.e)
+        _eccentricity("e", self.e)
         inc = chk.finite("i", self.i)
         if not B.is_symbolic(inc) and np.any((inc < 0) | (inc > math.pi)):
             raise OutOfRangeError(
@@ -137,7 +137,7 @@ class OrbitalElements:
         semimajor axis (construct it with ``p``).
         """
         a = chk.finite("a", a)
-        e = chk.eccentricity("e", e)
+        e = _eccentricity("e", e)
         if not B.is_symbolic(a) and not B.is_symbolic(e):
             a, e_b = np.broadcast_arrays(a, e)
             if np.any((e_b < 1) & (a <= 0)):

@@ -28,8 +28,8 @@ from typing import Any
 import numpy as np
 
 from flightsym import _backend as B
+from flightsym import _validate as chk
 from flightsym.errors import OutOfRangeError, SpecificationError
-from flightsym.orbits import _checks as chk
 from flightsym.rotations import C2, C3
 
 __all__ = [

@@ -39,8 +39,9 @@ from typing import Any
 import numpy as np
 
 from flightsym import _backend as B
+from flightsym import _validate as chk
 from flightsym.errors import ConvergenceError, OutOfRangeError
-from flightsym.orbits import _checks as chk
+from flightsym.orbits.conics import _eccentricity
 
 __all__ = [
     "solve_kepler",
@@ -192,7 +193,7 @@ def solve_kepler(M: Any, e: Any) -> np.ndarray:
         ``M`` (about ``1e-15 max(1, |M|)``).
     """
     M = chk.numeric("M", M)
-    e = chk.eccentricity("e", chk.numeric("e", e), below_one=True)
+    e = _eccentricity("e", chk.numeric("e", e), below_one=True)
     M, e = np.broadcast_arrays(M, e)
     Mr, k = _wrap(M)
     s = np.where(Mr < 0, -1.0, 1.0)
@@ -215,7 +216,7 @@ def eccentric_anomaly_from_true(nu: Any, e: Any) -> np.ndarray:
     ``e`` in ``[0, 1)``.
     """
     nu = chk.numeric("nu", nu)
-    e = chk.eccentricity("e", chk.numeric("e", e), below_one=True)
+    e = _eccentricity("e", chk.numeric("e", e), below_one=True)
     nr, k = _wrap(nu)
     half = np.arctan2(np.sqrt(1.0 - e) * np.sin(0.5 * nr), np.sqrt(1.0 + e) * np.cos(0.5 * nr))
     return 2.0 * half + _TWO_PI * k
@@ -224,7 +225,7 @@ def eccentric_anomaly_from_true(nu: Any, e: Any) -> np.ndarray:
 def true_anomaly_from_eccentric(E: Any, e: Any) -> np.ndarray:
     """True anomaly from eccentric anomaly, the inverse of (eq. 2.99), revolutions preserved."""
     E = chk.numeric("E", E)
-    e = chk.eccentricity("e", chk.numeric("e", e), below_one=True)
+    e = _eccentricity("e", chk.numeric("e", e), below_one=True)
     Er, k = _wrap(E)
     half = np.arctan2(np.sqrt(1.0 + e) * np.sin(0.5 * Er), np.sqrt(1.0 - e) * np.cos(0.5 * Er))
     return 2.0 * half + _TWO_PI * k
@@ -233,7 +234,7 @@ def true_anomaly_from_eccentric(E: Any, e: Any) -> np.ndarray:
 def mean_anomaly_from_eccentric(E: Any, e: Any) -> np.ndarray:
     """Mean anomaly ``M = E - e sin E`` (eq. 2.98), accurate near ``e -> 1`` at small ``E``."""
     E = chk.numeric("E", E)
-    e = chk.eccentricity("e", chk.numeric("e", e), below_one=True)
+    e = _eccentricity("e", chk.numeric("e", e), below_one=True)
     Er, k = _wrap(E)
     return (1.0 - e) * Er + e * _x_minus_sin(Er) + _TWO_PI * k
 
@@ -273,7 +274,7 @@ def perifocal_state_from_eccentric(E: Any, a: Any, e: Any, mu: Any) -> tuple[Any
     """
     E = chk.finite("E", E)
     a = chk.positive("a (semimajor axis of an ellipse)", a)
-    e = chk.eccentricity("e", e, below_one=True)
+    e = _eccentricity("e", e, below_one=True)
     mu = chk.positive("mu", mu)
     p = a * (1.0 - e) * (1.0 + e)
     cE, sE = B.cos(E), B.sin(E)
@@ -307,7 +308,7 @@ def solve_kepler_hyperbolic(N: Any, e: Any) -> np.ndarray:
         Hyperbolic anomaly [rad].
     """
     N = chk.numeric("N", N)
-    e = chk.eccentricity("e", chk.numeric("e", e), above_one=True)
+    e = _eccentricity("e", chk.numeric("e", e), above_one=True)
     N, e = np.broadcast_arrays(N, e)
     s = np.where(N < 0, -1.0, 1.0)
     Na = np.abs(N)
@@ -343,7 +344,7 @@ def _asymptote_check(nu_r: np.ndarray, e: np.ndarray) -> None:
 def hyperbolic_anomaly_from_true(nu: Any, e: Any) -> np.ndarray:
     """Hyperbolic anomaly ``F = 2 atanh(sqrt((e-1)/(e+1)) tan(nu/2))``; ``nu`` taken mod ``2 pi``, ``e > 1``."""
     nu = chk.numeric("nu", nu)
-    e = chk.eccentricity("e", chk.numeric("e", e), above_one=True)
+    e = _eccentricity("e", chk.numeric("e", e), above_one=True)
     nr, _ = _wrap(nu)
     nr, e = np.broadcast_arrays(nr, e)
     _asymptote_check(nr, e)
@@ -353,14 +354,14 @@ def hyperbolic_anomaly_from_true(nu: Any, e: Any) -> np.ndarray:
 def true_anomaly_from_hyperbolic(F: Any, e: Any) -> np.ndarray:
     """True anomaly ``nu = 2 atan(sqrt((e+1)/(e-1)) tanh(F/2))`` in ``(-acos(-1/e), acos(-1/e))``."""
     F = chk.numeric("F", F)
-    e = chk.eccentricity("e", chk.numeric("e", e), above_one=True)
+    e = _eccentricity("e", chk.numeric("e", e), above_one=True)
     return 2.0 * np.arctan2(np.sqrt(e + 1.0) * np.tanh(0.5 * F), np.sqrt(e - 1.0))
 
 
 def hyperbolic_mean_anomaly_from_hyperbolic(F: Any, e: Any) -> np.ndarray:
     """Hyperbolic mean anomaly ``N = e sinh F - F``, accurate near ``e -> 1`` at small ``F``."""
     F = chk.numeric("F", F)
-    e = chk.eccentricity("e", chk.numeric("e", e), above_one=True)
+    e = _eccentricity("e", chk.numeric("e", e), above_one=True)
     return (e - 1.0) * np.sinh(F) + _sinh_minus_x(F)
 
 
@@ -435,7 +436,7 @@ def time_since_periapsis(nu: Any, p: Any, e: Any, mu: Any) -> np.ndarray:
     """
     nu = chk.numeric("nu", nu)
     p = chk.positive("p", chk.numeric("p", p))
-    e = chk.eccentricity("e", chk.numeric("e", e))
+    e = _eccentricity("e", chk.numeric("e", e))
     mu = chk.positive("mu", chk.numeric("mu", mu))
     nu, p, e, mu = np.broadcast_arrays(nu, p, e, mu)
     out = np.empty(nu.shape, dtype=float)

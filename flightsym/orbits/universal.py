@@ -34,8 +34,8 @@ from typing import Any
 
 import numpy as np
 
+from flightsym import _validate as chk
 from flightsym.errors import ConvergenceError
-from flightsym.orbits import _checks as chk
 from flightsym.orbits.kepler import _bracketed_halley
 
 __all__ = ["stumpff_c", "stumpff_s", "propagate"]

@@ -27,9 +27,9 @@ from typing import Any
 import numpy as np
 
 from flightsym import _backend as B
+from flightsym import _validate as chk
 from flightsym import rigidbody
 from flightsym.errors import ShapeError, SpecificationError
-from flightsym.sensors._checks import numeric, positive, vector3
 
 __all__ = [
     "EXAMPLE_2_3",
@@ -91,8 +91,8 @@ def rate_gyro_rotor_momentum_rate(H_r: Any, theta: Any, theta_dot: Any, psi_dot:
         ``H_r (-theta_dot sin(theta), psi_dot cos(theta), -theta_dot cos(theta))``; the linearization is
         ``H_r psi_dot j`` (eq. 2.135).
     """
-    H_r, theta = numeric(H_r, "H_r"), numeric(theta, "theta")
-    td, pd = numeric(theta_dot, "theta_dot"), numeric(psi_dot, "psi_dot")
+    H_r, theta = chk.finite("H_r", H_r), chk.finite("theta", theta)
+    td, pd = chk.finite("theta_dot", theta_dot), chk.finite("psi_dot", psi_dot)
     zero = B.zeros_like_scalar(theta + td + pd)
     w = B.vector([zero, td + zero, pd + zero])
     h = B.vector([H_r * B.cos(theta) + zero, zero, -H_r * B.sin(theta) + zero])
@@ -118,10 +118,11 @@ def rate_gyro_gimbal_acceleration(
     k : scalar >= 0 [N m/rad]
     small_angle : bool
     """
-    J = positive(J, "J")
-    c, k = positive(c, "c", allow_zero=True), positive(k, "k", allow_zero=True)
-    theta, td = numeric(theta, "theta"), numeric(theta_dot, "theta_dot")
-    drive = numeric(H_r, "H_r") * numeric(psi_dot, "psi_dot")
+    J = chk.positive("J", J, error=SpecificationError)
+    c = chk.nonnegative("c", c, error=SpecificationError)
+    k = chk.nonnegative("k", k, error=SpecificationError)
+    theta, td = chk.finite("theta", theta), chk.finite("theta_dot", theta_dot)
+    drive = chk.finite("H_r", H_r) * chk.finite("psi_dot", psi_dot)
     if not small_angle:
         drive = drive * B.cos(theta)
     return (-drive - c * td - k * theta) / J
@@ -129,7 +130,8 @@ def rate_gyro_gimbal_acceleration(
 
 def rate_gyro_steady_state(psi_dot: Any, H_r: Any, k: Any) -> Any:
     """Equilibrium gimbal angle of the rate gyro, ``theta_e = -H_r psi_dot / k`` [rad] (eq. 2.137)."""
-    return -numeric(H_r, "H_r") * numeric(psi_dot, "psi_dot") / positive(k, "k")
+    H_r, psi_dot = chk.finite("H_r", H_r), chk.finite("psi_dot", psi_dot)
+    return -H_r * psi_dot / chk.positive("k", k, error=SpecificationError)
 
 
 def rate_gyro_gain(H_r: Any, k: Any, K_theta: Any = 1.0) -> Any:
@@ -137,39 +139,48 @@ def rate_gyro_gain(H_r: Any, k: Any, K_theta: Any = 1.0) -> Any:
 
     The sign of eq. 2.139 is as printed (magnitude); the gimbal deflects opposite to the rate (eq. 2.137).
     """
-    return numeric(K_theta, "K_theta") * numeric(H_r, "H_r") / positive(k, "k")
+    K_theta, H_r = chk.finite("K_theta", K_theta), chk.finite("H_r", H_r)
+    return K_theta * H_r / chk.positive("k", k, error=SpecificationError)
 
 
 def rate_gyro_natural_frequency(J: Any, k: Any) -> Any:
     """Undamped natural frequency ``sqrt(k/J)`` [rad/s] of the gimbal (denominator of eq. 2.138)."""
-    return B.sqrt(positive(k, "k") / positive(J, "J"))
+    k = chk.positive("k", k, error=SpecificationError)
+    return B.sqrt(k / chk.positive("J", J, error=SpecificationError))
 
 
 def rate_gyro_damping_ratio(J: Any, c: Any, k: Any) -> Any:
     """Damping ratio ``c / (2 sqrt(k J))`` [-] of the gimbal (denominator of eq. 2.138)."""
-    return positive(c, "c", allow_zero=True) / (2.0 * B.sqrt(positive(k, "k") * positive(J, "J")))
+    c = chk.nonnegative("c", c, error=SpecificationError)
+    k = chk.positive("k", k, error=SpecificationError)
+    return c / (2.0 * B.sqrt(k * chk.positive("J", J, error=SpecificationError)))
 
 
 # -- rate-integrating (displacement) gyro ----------------------------------------------------------
 def rate_integrating_gyro_gimbal_acceleration(theta_dot: Any, psi_dot: Any, H_r: Any, J: Any, c: Any) -> Any:
     """Gimbal acceleration without the spring: ``J theta'' + c theta' = -H_r psi'`` (eqs. 2.140-2.141)."""
-    J, c = positive(J, "J"), positive(c, "c")
-    return (-numeric(H_r, "H_r") * numeric(psi_dot, "psi_dot") - c * numeric(theta_dot, "theta_dot")) / J
+    J = chk.positive("J", J, error=SpecificationError)
+    c = chk.positive("c", c, error=SpecificationError)
+    H_r, psi_dot = chk.finite("H_r", H_r), chk.finite("psi_dot", psi_dot)
+    return (-H_r * psi_dot - c * chk.finite("theta_dot", theta_dot)) / J
 
 
 def rate_integrating_gyro_steady_state(psi: Any, H_r: Any, c: Any) -> Any:
     """Equilibrium gimbal angle ``theta_e = -H_r psi / c`` [rad] for a vehicle displacement ``psi`` (eq. 2.142)."""
-    return -numeric(H_r, "H_r") * numeric(psi, "psi") / positive(c, "c")
+    H_r, psi = chk.finite("H_r", H_r), chk.finite("psi", psi)
+    return -H_r * psi / chk.positive("c", c, error=SpecificationError)
 
 
 def rate_integrating_gyro_gain(H_r: Any, c: Any, K_theta: Any = 1.0) -> Any:
     """Displacement-gyro gain ``K_rig = -K_theta H_r / c`` [V/rad] (eq. 2.144)."""
-    return -numeric(K_theta, "K_theta") * numeric(H_r, "H_r") / positive(c, "c")
+    K_theta, H_r = chk.finite("K_theta", K_theta), chk.finite("H_r", H_r)
+    return -K_theta * H_r / chk.positive("c", c, error=SpecificationError)
 
 
 def rate_integrating_gyro_time_constant(J: Any, c: Any) -> Any:
     """Time constant ``T = J / c`` [s] of the displacement gyro (after eq. 2.145)."""
-    return positive(J, "J") / positive(c, "c")
+    J = chk.positive("J", J, error=SpecificationError)
+    return J / chk.positive("c", c, error=SpecificationError)
 
 
 def rate_integrating_gyro_step_response(t: Any, psi_step: Any, H_r: Any, J: Any, c: Any) -> Any:
@@ -177,7 +188,7 @@ def rate_integrating_gyro_step_response(t: Any, psi_step: Any, H_r: Any, J: Any,
 
     ``theta(t) = -(H_r psi_step / c) (1 - exp(-c t / J))``; eq. 2.145 is printed for a unit step.
     """
-    t = numeric(t, "t")
+    t = chk.finite("t", t)
     if not B.is_symbolic(t) and np.any(t < 0.0):
         raise SpecificationError("rate_integrating_gyro_step_response: t must be >= 0")
     T = rate_integrating_gyro_time_constant(J, c)
@@ -236,8 +247,8 @@ def add_rate_gyro(
         The gimbal-angle state symbol.
     """
     for name, value in (("J", J), ("k", k)):
-        positive(value, f"{prefix} {name}")
-    positive(c, f"{prefix} c", allow_zero=True)
+        chk.positive(f"{prefix} {name}", value, error=SpecificationError)
+    chk.nonnegative(f"{prefix} c", c, error=SpecificationError)
     theta, theta_dot, pH, pJ, pc, pK, e = _declare_gimbal(builder, prefix, H_r, J, c, K_theta, noise)
     pk = builder.parameter(_name(prefix, "k"), k, "N*m/rad", "gimbal restraining spring stiffness", lower=0.0)
     builder.set_derivative(_name(prefix, "theta"), theta_dot)
@@ -265,8 +276,8 @@ def add_rate_integrating_gyro(
     Same declarations as :func:`add_rate_gyro` without the spring parameter; output ``{prefix}_e`` [V].
     Returns the gimbal-angle state symbol.
     """
-    positive(J, f"{prefix} J")
-    positive(c, f"{prefix} c")
+    chk.positive(f"{prefix} J", J, error=SpecificationError)
+    chk.positive(f"{prefix} c", c, error=SpecificationError)
     theta, theta_dot, pH, pJ, pc, pK, e = _declare_gimbal(builder, prefix, H_r, J, c, K_theta, noise)
     builder.set_derivative(_name(prefix, "theta"), theta_dot)
     builder.set_derivative(
@@ -286,21 +297,22 @@ def _check_axes(axes: str) -> None:
 
 
 def _gimbal_rates(omega_i: Any, omega_o: Any) -> Any:
-    oi, oo = numeric(omega_i, "omega_i"), numeric(omega_o, "omega_o")
+    oi, oo = chk.finite("omega_i", omega_i), chk.finite("omega_o", omega_o)
     return B.vector([oi, oo, B.zeros_like_scalar(oi + oo)])
 
 
 def two_dof_gyro_angular_velocity(Omega: Any, n: Any, omega_i: Any, omega_o: Any) -> Any:
     """Wheel inertial angular velocity ``n k + omega_i i + omega_o j + Omega`` [rad/s] (eq. 2.146)."""
-    Omega = vector3(Omega, "Omega")
-    n = numeric(n, "n")
-    oi, oo = numeric(omega_i, "omega_i"), numeric(omega_o, "omega_o")
+    Omega = chk.vector3("Omega", Omega)
+    n = chk.finite("n", n)
+    oi, oo = chk.finite("omega_i", omega_i), chk.finite("omega_o", omega_o)
     x, y, z = B.components(Omega, 3)
     return B.vector([x + oi, y + oo, z + n])
 
 
 def _wheel_inertia(Jxx: Any, Jzz: Any) -> Any:
-    Jxx, Jzz = positive(Jxx, "Jxx"), positive(Jzz, "Jzz")
+    Jxx = chk.positive("Jxx", Jxx, error=SpecificationError)
+    Jzz = chk.positive("Jzz", Jzz, error=SpecificationError)
     if not B.is_symbolic(Jxx, Jzz) and np.any(Jzz > 2.0 * Jxx * (1 + 1e-12)):
         raise SpecificationError(
             f"axisymmetric wheel needs Jzz <= 2 Jxx (triangle inequality), got {Jxx}, {Jzz}"
@@ -313,7 +325,7 @@ def two_dof_gyro_angular_momentum(Jxx: Any, Jzz: Any, omega: Any) -> Any:
 
     With ``omega`` from eq. 2.146 this equals ``n Jzz k + Jxx (omega_i i + omega_o j) + J Omega``.
     """
-    return rigidbody.angular_momentum(_wheel_inertia(Jxx, Jzz), vector3(omega, "omega"))
+    return rigidbody.angular_momentum(_wheel_inertia(Jxx, Jzz), chk.vector3("omega", omega))
 
 
 def two_dof_gyro_torque(
@@ -360,10 +372,10 @@ def two_dof_gyro_torque(
     J = _wheel_inertia(Jxx, Jzz)
     omega = two_dof_gyro_angular_velocity(Omega, n, omega_i, omega_o)
     h = rigidbody.angular_momentum(J, omega)
-    omega_rate = vector3(Omega_rate, "Omega_rate") + _gimbal_rates(omega_i_rate, omega_o_rate)
+    omega_rate = chk.vector3("Omega_rate", Omega_rate) + _gimbal_rates(omega_i_rate, omega_o_rate)
     transport = omega
     if axes == "gimbal":
-        n = numeric(n, "n")
+        n = chk.finite("n", n)
         zero = B.zeros_like_scalar(n)
         transport = omega - B.vector([zero, zero, n])
     return B.matvec(J, omega_rate) + B.cross(transport, h)
@@ -378,10 +390,11 @@ def two_dof_gyro_torque_approx(
     ``"gimbal"``: the same with ``Jzz`` in place of ``Jzz - Jxx`` (see :func:`two_dof_gyro_torque`) [N m].
     """
     _check_axes(axes)
-    Jxx, Jzz = positive(Jxx, "Jxx"), positive(Jzz, "Jzz")
-    n = numeric(n, "n")
-    x, y, _ = B.components(vector3(Omega, "Omega"), 3)
-    oi, oo = numeric(omega_i, "omega_i"), numeric(omega_o, "omega_o")
+    Jxx = chk.positive("Jxx", Jxx, error=SpecificationError)
+    Jzz = chk.positive("Jzz", Jzz, error=SpecificationError)
+    n = chk.finite("n", n)
+    x, y, _ = B.components(chk.vector3("Omega", Omega), 3)
+    oi, oo = chk.finite("omega_i", omega_i), chk.finite("omega_o", omega_o)
     gain = (Jzz - Jxx) * n if axes == "wheel" else Jzz * n
     return B.vector([gain * (y + oo), -gain * (x + oi), B.zeros_like_scalar(x + y + oi + oo + n)])
 
@@ -429,7 +442,7 @@ def vertical_gyro_angles(C_bh: Any) -> tuple[Any, Any]:
     (phi, theta) : scalars [rad]
     """
     try:
-        rows = B.matrix_entries(numeric(C_bh, "C_bh"), 3, 3)
+        rows = B.matrix_entries(chk.finite("C_bh", C_bh), 3, 3)
     except ValueError as exc:
         raise ShapeError(f"C_bh must be a 3x3 rotation matrix: {exc}") from None
     dx, dy, dz = rows[0][2], rows[1][2], rows[2][2]

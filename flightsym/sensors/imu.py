@@ -23,8 +23,8 @@ from typing import Any
 import numpy as np
 
 from flightsym import _backend as B
-from flightsym.errors import ModelDefinitionError
-from flightsym.sensors._checks import numeric, positive, vector3
+from flightsym import _validate as chk
+from flightsym.errors import ModelDefinitionError, SpecificationError
 
 __all__ = [
     "EARTH_RADIUS_M",
@@ -54,7 +54,7 @@ def specific_force(a_b: Any, g_b: Any) -> Any:
     g_b : vector [m/s^2]
         Gravitational acceleration at the sensor, body axes.
     """
-    return vector3(a_b, "a_b") - vector3(g_b, "g_b")
+    return chk.vector3("a_b", a_b) - chk.vector3("g_b", g_b)
 
 
 def sensor_triad(
@@ -75,9 +75,9 @@ def sensor_triad(
         Measurement noise ``w``.
     """
     # Componentwise, so that numeric error vectors combine with a symbolic quantity and vice versa.
-    y = B.components(vector3(x_b, "x_b"), 3)
+    y = B.components(chk.vector3("x_b", x_b), 3)
     if misalignment is not None:
-        m = B.components(vector3(misalignment, "misalignment"), 3)
+        m = B.components(chk.vector3("misalignment", misalignment), 3)
         y = [
             y[0] - (m[1] * y[2] - m[2] * y[1]),
             y[1] - (m[2] * y[0] - m[0] * y[2]),
@@ -86,11 +86,11 @@ def sensor_triad(
     if scale_factor is not None:
         y = [
             yi * (1.0 + si)
-            for yi, si in zip(y, B.components(vector3(scale_factor, "scale_factor"), 3), strict=True)
+            for yi, si in zip(y, B.components(chk.vector3("scale_factor", scale_factor), 3), strict=True)
         ]
     for extra, name in ((bias, "bias"), (noise, "noise")):
         if extra is not None:
-            y = [yi + ei for yi, ei in zip(y, B.components(vector3(extra, name), 3), strict=True)]
+            y = [yi + ei for yi, ei in zip(y, B.components(chk.vector3(name, extra), 3), strict=True)]
     y = B.vector(y)
     return y
 
@@ -121,8 +121,8 @@ def add_strapdown_imu(
     """
     if not isinstance(prefix, str) or not prefix:
         raise ModelDefinitionError("add_strapdown_imu: prefix must be a non-empty string")
-    omega_b = vector3(omega_b, "omega_b")
-    specific_force_b = vector3(specific_force_b, "specific_force_b")
+    omega_b = chk.vector3("omega_b", omega_b)
+    specific_force_b = chk.vector3("specific_force_b", specific_force_b)
 
     def triad(tag: str, unit: str, what: str) -> tuple[Any, Any, Any, Any]:
         def params(kind: str, u: str, desc: str) -> Any:
@@ -156,7 +156,8 @@ def add_strapdown_imu(
 
 def schuler_frequency(R: Any = EARTH_RADIUS_M, g: Any = G0) -> Any:
     """Schuler frequency ``sqrt(g / R)`` [rad/s] of a pendulum of length ``R`` [m] in gravity ``g`` [m/s^2]."""
-    return B.sqrt(positive(g, "g") / positive(R, "R"))
+    g = chk.positive("g", g, error=SpecificationError)
+    return B.sqrt(g / chk.positive("R", R, error=SpecificationError))
 
 
 def schuler_period(R: Any = EARTH_RADIUS_M, g: Any = G0) -> Any:
@@ -184,10 +185,11 @@ def schuler_platform_acceleration(a: Any, tilt: Any, v: Any, R: Any, g: Any, R_t
     R_tuned : scalar > 0, optional [m]
         Pendulum length the servo is tuned to (default ``R``: Schuler-tuned).
     """
-    R = positive(R, "R")
-    Rt = R if R_tuned is None else positive(R_tuned, "R_tuned")
-    tilt, v = numeric(tilt, "tilt"), numeric(v, "v")
-    f = numeric(a, "a") * B.cos(tilt) - (positive(g, "g") - v * v / R) * B.sin(tilt)
+    R = chk.positive("R", R, error=SpecificationError)
+    Rt = R if R_tuned is None else chk.positive("R_tuned", R_tuned, error=SpecificationError)
+    tilt, v = chk.finite("tilt", tilt), chk.finite("v", v)
+    a, g = chk.finite("a", a), chk.positive("g", g, error=SpecificationError)
+    f = a * B.cos(tilt) - (g - v * v / R) * B.sin(tilt)
     return f / Rt
 
 
@@ -221,8 +223,8 @@ def add_schuler_platform(
     casadi.SX
         The tilt-error expression.
     """
-    positive(R, f"{prefix}_R")
-    positive(g, f"{prefix}_g")
+    chk.positive(f"{prefix}_R", R, error=SpecificationError)
+    chk.positive(f"{prefix}_g", g, error=SpecificationError)
     angle = builder.state(f"{prefix}_angle", "rad", "platform angle, inertial")
     rate = builder.state(f"{prefix}_rate", "rad/s", "platform angular rate, inertial")
     pR = builder.parameter(f"{prefix}_R", R, "m", "radius of the flight path R0 + h", lower=0.0)

@@ -25,8 +25,8 @@ from typing import Any
 import numpy as np
 
 from flightsym import _backend as B
+from flightsym import _validate as chk
 from flightsym.errors import OutOfRangeError, ShapeError, SpecificationError
-from flightsym.sensors._checks import numeric, positive
 
 __all__ = [
     "Calibration",
@@ -86,15 +86,15 @@ def transducer_voltage(y: Any, a: Any, b: Any = 0.0) -> Any:
     b : scalar [V]
         Calibration offset.
     """
-    return numeric(a, "a") * numeric(y, "y") + numeric(b, "b")
+    return chk.finite("a", a) * chk.finite("y", y) + chk.finite("b", b)
 
 
 def transducer_reading(e: Any, a: Any, b: Any = 0.0) -> Any:
     """Invert eq. 2.133: the motion variable ``y = (e - b)/a`` indicated by the voltage ``e`` [V]."""
-    a = numeric(a, "a")
+    a = chk.finite("a", a)
     if not B.is_symbolic(a) and np.any(a == 0.0):
         raise SpecificationError("transducer gain a must be non-zero to invert eq. 2.133")
-    return (numeric(e, "e") - numeric(b, "b")) / a
+    return (chk.finite("e", e) - chk.finite("b", b)) / a
 
 
 def calibrate_transducer(y: Any, e: Any) -> Calibration:
@@ -107,8 +107,8 @@ def calibrate_transducer(y: Any, e: Any) -> Calibration:
     e : array (N,) [V]
         Measured voltages.
     """
-    ys = numeric(y, "y")
-    es = numeric(e, "e")
+    ys = chk.finite("y", y)
+    es = chk.finite("e", e)
     if ys.ndim != 1 or es.shape != ys.shape:
         raise ShapeError(
             f"calibration samples y and e must be 1-D of equal length, got {ys.shape} and {es.shape}"
@@ -125,13 +125,13 @@ def calibrate_transducer(y: Any, e: Any) -> Calibration:
 
 def in_linear_range(y: Any, y_a: Any, y_b: Any) -> Any:
     """Whether ``y_a <= y <= y_b``, the linear range of eq. 2.133 (boolean array or CasADi 0/1)."""
-    y = numeric(y, "y")
-    return B.logical_and(y >= numeric(y_a, "y_a"), y <= numeric(y_b, "y_b"))
+    y = chk.finite("y", y)
+    return B.logical_and(y >= chk.finite("y_a", y_a), y <= chk.finite("y_b", y_b))
 
 
 def check_linear_range(y: Any, y_a: float, y_b: float, *, name: str = "y") -> np.ndarray:
     """Return numeric ``y`` if it lies within the linear range, else raise :class:`OutOfRangeError`."""
-    arr = numeric(y, name)
+    arr = chk.finite(name, y)
     if B.is_symbolic(arr):
         raise ShapeError(f"{name}: check_linear_range needs numbers; use in_linear_range for expressions")
     if y_a >= y_b:
@@ -145,10 +145,10 @@ def check_linear_range(y: Any, y_a: float, y_b: float, *, name: str = "y") -> np
 
 def saturation(y: Any, lower: Any, upper: Any) -> Any:
     """Saturated reading ``min(max(y, lower), upper)`` [unit of y]."""
-    lo, hi = numeric(lower, "lower"), numeric(upper, "upper")
+    lo, hi = chk.finite("lower", lower), chk.finite("upper", upper)
     if not B.is_symbolic(lo, hi) and np.any(lo > hi):
         raise SpecificationError(f"saturation needs lower <= upper, got {lower} > {upper}")
-    return B.clip(numeric(y, "y"), lo, hi)
+    return B.clip(chk.finite("y", y), lo, hi)
 
 
 def dead_zone(y: Any, width: Any) -> Any:
@@ -160,8 +160,8 @@ def dead_zone(y: Any, width: Any) -> Any:
     width : scalar >= 0 [unit of y]
         Half-width ``d`` of the dead band.
     """
-    d = positive(width, "dead-zone width", allow_zero=True)
-    y = numeric(y, "y")
+    d = chk.nonnegative("dead-zone width", width, error=SpecificationError)
+    y = chk.finite("y", y)
     return B.fmax(y - d, 0.0 * y) + B.fmin(y + d, 0.0 * y)
 
 
@@ -177,9 +177,9 @@ def play_operator_step(z_prev: Any, y: Any, half_width: Any) -> Any:
     half_width : scalar >= 0 [unit of y]
         Half-width ``r`` of the play band; the loop is ``2 r`` wide.
     """
-    r = positive(half_width, "half_width", allow_zero=True)
-    y = numeric(y, "y")
-    return B.clip(numeric(z_prev, "z_prev"), y - r, y + r)
+    r = chk.nonnegative("half_width", half_width, error=SpecificationError)
+    y = chk.finite("y", y)
+    return B.clip(chk.finite("z_prev", z_prev), y - r, y + r)
 
 
 def play_operator(y: Any, half_width: float, z0: Any = None) -> np.ndarray:
@@ -198,10 +198,10 @@ def play_operator(y: Any, half_width: float, z0: Any = None) -> np.ndarray:
     array (N, ...)
         Output samples; exact for piecewise-monotone inputs between samples.
     """
-    ys = numeric(y, "y")
+    ys = chk.finite("y", y)
     if B.is_symbolic(ys) or ys.ndim == 0 or ys.shape[0] == 0:
         raise ShapeError("play_operator needs a numeric input history of shape (N, ...) with N >= 1")
-    z = ys[0] if z0 is None else np.broadcast_to(numeric(z0, "z0"), ys.shape[1:]).astype(float)
+    z = ys[0] if z0 is None else np.broadcast_to(chk.finite("z0", z0), ys.shape[1:]).astype(float)
     out = np.empty_like(ys)
     for k in range(ys.shape[0]):
         z = play_operator_step(z, ys[k], half_width)
@@ -229,9 +229,9 @@ def backlash_rate(z: Any, y: Any, y_rate: Any, half_width: Any, smoothing: Any =
     half_width : scalar >= 0 [unit of y]
     smoothing : scalar >= 0 [unit of y]
     """
-    r = positive(half_width, "half_width", allow_zero=True)
-    eps = positive(smoothing, "smoothing", allow_zero=True)
-    z, y, yd = numeric(z, "z"), numeric(y, "y"), numeric(y_rate, "y_rate")
+    r = chk.nonnegative("half_width", half_width, error=SpecificationError)
+    eps = chk.nonnegative("smoothing", smoothing, error=SpecificationError)
+    z, y, yd = chk.finite("z", z), chk.finite("y", y), chk.finite("y_rate", y_rate)
     zero = 0.0 * yd
     if not B.is_symbolic(eps) and np.all(eps == 0.0):
         g_up = B.if_else(z <= y - r, 1.0 + zero, zero)
@@ -269,9 +269,9 @@ def add_backlash(
     unit : str
     smoothing : float > 0, optional [unit]
     """
-    positive(half_width, f"{name}_play")
+    chk.positive(f"{name}_play", half_width, error=SpecificationError)
     eps = half_width / 100.0 if smoothing is None else smoothing
-    positive(eps, f"{name}_eps")
+    chk.positive(f"{name}_eps", eps, error=SpecificationError)
     z = builder.state(f"{name}_state", unit, "backlash (play-operator) hysteretic reading")
     r = builder.parameter(f"{name}_play", half_width, unit, "half-width of the backlash band", lower=0.0)
     e = builder.parameter(f"{name}_eps", eps, unit, "smoothing width of the Duhem backlash model", lower=0.0)
