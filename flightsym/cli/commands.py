@@ -134,7 +134,13 @@ def _jsonable(o: Any) -> Any:
 
 def register_models(sub: Any) -> None:
     """Add ``flightsym models``."""
-    p = sub.add_parser("models", help="list the bundled models", description="List the bundled models.")
+    p = sub.add_parser(
+        "models",
+        help="list the bundled models",
+        description="List the bundled models (and the JSBSim aircraft when the jsbsim package is installed).",
+        epilog="examples:\n  flightsym models\n  flightsym models --json",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     p.add_argument("--json", action="store_true", help="print one JSON object")
 
     def run(args: argparse.Namespace) -> int:
@@ -154,7 +160,8 @@ def register_info(sub: Any) -> None:
         "info",
         help="signals, units, parameters and sources of a model",
         description="Show a model's signals, units, parameters and sources.",
-        epilog="example: flightsym info rigid_body --option attitude=321",
+        epilog="examples:\n  flightsym info f16\n  flightsym info navion --json\n  flightsym info jsbsim:c172x",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("model", help="bundled model name")
     p.add_argument("--json", action="store_true", help="print one JSON object")
@@ -197,8 +204,11 @@ def register_demo(sub: Any) -> None:
     """Add ``flightsym demo``."""
     p = sub.add_parser(
         "demo",
-        help="the main job: a worked example end to end",
-        description="Run the flightsym demonstration.",
+        help="the main job: trim and linearize the F-16, print A, B and the modes",
+        description="Trim the bundled F-16 at 502 ft/s at sea level, linearize it exactly and print the "
+        "longitudinal and lateral A, B and the identified modes.",
+        epilog="examples:\n  flightsym demo\n  flightsym demo --json",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("--json", action="store_true", help="print one JSON object")
 

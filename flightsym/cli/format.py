@@ -9,9 +9,13 @@ __all__ = ["print_table", "format_table", "fmt"]
 
 
 def fmt(value: Any, digits: int = 6) -> str:
-    """A number in compact form (``g`` format); other values with ``str``."""
+    """A real or complex number in compact form (``g`` format); other values with ``str``."""
     if isinstance(value, float):
         return f"{value:.{digits}g}"
+    if isinstance(value, complex):
+        if value.imag == 0:
+            return f"{value.real:.{digits}g}"
+        return f"{value.real:.{digits}g}{value.imag:+.{digits}g}j"
     return str(value)
 
 

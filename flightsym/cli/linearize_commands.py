@@ -99,6 +99,11 @@ def register_derivatives(sub: Any) -> None:
         "derivatives",
         help="stability and control derivatives at a trim point",
         description="Trim a bundled model and print its stability and control derivatives.",
+        epilog=(
+            "examples:\n  flightsym derivatives navion --condition level --set speed=176 --axes stability\n"
+            "  flightsym derivatives f16 --condition level --set speed=502 --set altitude=0 --axes body --json"
+        ),
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     add_point_arguments(p)
     p.add_argument(
@@ -142,6 +147,11 @@ def register_modes(sub: Any) -> None:
         "modes",
         help="modes (eigenvalues, wn, zeta, identification) at a trim point",
         description="Trim a bundled model and print its identified modes.",
+        epilog=(
+            "examples:\n  flightsym modes f16 --condition level --set speed=502 --set altitude=0\n"
+            "  flightsym modes navion --condition turn --set speed=176 --set bank=0.5 --json"
+        ),
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     add_point_arguments(p)
 

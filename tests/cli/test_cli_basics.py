@@ -55,3 +55,13 @@ def test_console_script_demo_runs():
     )
     assert proc.returncode == 0, proc.stderr
     json.loads(proc.stdout)
+
+
+def test_every_subcommand_help_has_an_example(capsys):
+    from flightsym.cli import build_parser
+
+    parser = build_parser()
+    sub = next(a for a in parser._actions if a.__class__.__name__ == "_SubParsersAction")
+    for name, p in sub.choices.items():
+        text = p.format_help()
+        assert "example" in text and f"flightsym {name}" in text, name
