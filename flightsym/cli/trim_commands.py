@@ -215,7 +215,7 @@ def register_sweep(sub: Any) -> None:
                 roles=parse_roles(args.role) or None,
                 executor=executor,
                 parallel_threshold=10**12,
-                progress=not args.json and None,
+                progress=False if args.json else None,  # auto: a bar on a terminal
             )
         finally:
             if executor is not None:
