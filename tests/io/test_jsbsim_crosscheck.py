@@ -101,7 +101,9 @@ def _jsbsim_trim(name, vt, h):
     return fdm
 
 
-@pytest.mark.parametrize(("name", "vt", "h"), [("c172x", 160.0, 4000.0), ("f16", 600.0, 10000.0)])
+@pytest.mark.parametrize(
+    ("name", "vt", "h"), [("c172x", 160.0, 4000.0), ("f16", 600.0, 10000.0), ("737", 700.0, 20000.0)]
+)
 def test_level_trim_matches_jsbsim(name, vt, h):
     fdm = _jsbsim_trim(name, vt, h)
     aero = aero_model(J.read(name))
