@@ -9,9 +9,11 @@ Each suite is a module ``benchmarks/<name>_bench.py`` with ``run(quick: bool) ->
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib.util
 import json
 import math
+import os
 import sys
 import traceback
 from pathlib import Path
@@ -64,12 +66,29 @@ def _fmt(v) -> str:
     return str(v)
 
 
+@contextlib.contextmanager
+def _stdout_to_stderr():
+    """Send everything written to file descriptor 1 (including C++ libraries such as JSBSim, which print
+    banners) to stderr, so that stdout carries only this script's table or JSON."""
+    sys.stdout.flush()
+    saved = os.dup(1)
+    try:
+        os.dup2(2, 1)
+        with contextlib.redirect_stdout(sys.stderr):
+            yield
+    finally:
+        sys.stdout.flush()
+        os.dup2(saved, 1)
+        os.close(saved)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer repetitions and smaller sweeps")
     parser.add_argument("--json", action="store_true", help="print one JSON list of result objects")
     args = parser.parse_args(argv)
-    rows = collect(args.quick)
+    with _stdout_to_stderr():
+        rows = collect(args.quick)
     if args.json:
         print(json.dumps(rows))
         return 0
