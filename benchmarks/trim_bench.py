@@ -98,6 +98,24 @@ def run(quick: bool = False) -> list[dict]:
         )
     )
 
+    # Opt-in JIT: the same problem compiled to machine code (compile time reported, not included).
+    t = time.perf_counter()
+    problem_jit = TrimProblem(model, spec, jit=True)
+    compile_s = time.perf_counter() - t
+    warm_jit_s = _best(lambda: trim(model, spec, guess=cold, problem=problem_jit), reps)
+    warm_jit = trim(model, spec, guess=cold, problem=problem_jit)
+    same = float(np.max(np.abs(warm_jit.x - warm.x)))
+    rows.append(
+        _row(
+            "f16 level trim, warm, TrimProblem(jit=True)",
+            warm_jit_s,
+            "python-control find_operating_point",
+            peer_s,
+            f"JIT compile {compile_s:.2f} s once (not included); speed-up {warm_s / warm_jit_s:.2f}x over "
+            f"interpreted; max |x_jit - x| = {same:.1e}; residual {warm_jit.residual:.1e}",
+        )
+    )
+
     n_v, n_h = (10, 10) if quick else (40, 25)
     grid = {"speed": np.linspace(350.0, 900.0, n_v), "altitude": np.linspace(0.0, 30000.0, n_h)}
     t = time.perf_counter()
@@ -107,9 +125,21 @@ def run(quick: bool = False) -> list[dict]:
         _row(
             f"f16 {n_v * n_h}-point speed x altitude sweep (continuation)",
             sw,
-            note=f"{int(ds['success'].sum())}/{n_v * n_h} converged; target <= 3 s for 1000 points",
+            note=f"{int(ds['success'].sum())}/{n_v * n_h} converged, {int(ds['iterations'].sum())} Newton "
+            "iterations; target <= 3 s for 1000 points",
         )
     )
+    if not quick:
+        t = time.perf_counter()
+        ds_jit = sweep(model, "level", grid, parameters=p, progress=False, jit=True)
+        sw_jit = time.perf_counter() - t
+        rows.append(
+            _row(
+                f"f16 {n_v * n_h}-point sweep, jit=True (compile included)",
+                sw_jit,
+                note=f"{int(ds_jit['success'].sum())}/{n_v * n_h} converged; includes one ~1.5 s JIT compile",
+            )
+        )
 
     try:
         import jsbsim  # noqa: F401

@@ -15,7 +15,12 @@ import numpy as np
 
 from flightsym.model import Model
 
-__all__ = ["OperatingPoint"]
+__all__ = ["OperatingPoint", "point_names"]
+
+
+def point_names(model: Model) -> dict[str, tuple[str, ...]]:
+    """``{group: names}`` of the signal groups an :class:`OperatingPoint` names."""
+    return {k: model.group(k).names for k in ("states", "inputs", "disturbances", "parameters", "outputs")}
 
 
 @dataclass(frozen=True)
@@ -46,20 +51,65 @@ class OperatingPoint:
         cls, model: Model, x: Any, u: Any = None, nu: Any = None, p: Any = None, t: float = 0.0
     ) -> OperatingPoint:
         """Validate named (or ordered) values against ``model`` and evaluate f and h there."""
+        xv, uv, nuv, pv = cls.validated_values(model, x, u, nu, p)
+        xdot = model.state_derivative(xv, uv, nuv, pv, t)
+        y = model.output(xv, uv, nuv, None, pv, t) if model.ny else np.zeros(0)
+        return cls._trusted(model.name, xv, uv, nuv, pv, float(t), xdot, y, point_names(model), model.units())
+
+    @staticmethod
+    def validated_values(
+        model: Model, x: Any, u: Any = None, nu: Any = None, p: Any = None
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``(x, u, nu, p)`` as validated float arrays in declared order, as :meth:`from_model` takes them.
+
+        ``None`` means zero inputs/disturbances and default parameters; ``p`` may be a partial mapping of
+        overrides.  Raises the flightsym error naming an unknown, missing or non-finite signal.
+        """
         xv = model.states.vector(x)
         uv = model.vector("inputs", u, allow_batch=False)
         nuv = model.vector("disturbances", nu, allow_batch=False)
         pv = model.parameter_vector(p)
         if pv.ndim != 1:
             raise ValueError("an operating point takes one parameter set, not a batch")
-        xdot = model.state_derivative(xv, uv, nuv, pv, t)
-        y = model.output(xv, uv, nuv, None, pv, t) if model.ny else np.zeros(0)
-        names = {
-            k: model.group(k).names for k in ("states", "inputs", "disturbances", "parameters", "outputs")
-        }
-        for arr in (xv, uv, nuv, pv, xdot, y):
+        return xv, uv, nuv, pv
+
+    @classmethod
+    def _trusted(
+        cls,
+        model_name: str,
+        x: np.ndarray,
+        u: np.ndarray,
+        nu: np.ndarray,
+        p: np.ndarray,
+        t: float,
+        xdot: np.ndarray,
+        y: np.ndarray,
+        names: Mapping[str, tuple[str, ...]],
+        units: Mapping[str, str],
+    ) -> OperatingPoint:
+        """Construct from arrays already validated and evaluated by the caller (no checks, no evaluation).
+
+        For the analysis layers' fast paths (trim, linearization), which hold finite float arrays of the
+        right shapes and have f and h at the point from their own compiled functions.  The arrays are made
+        read-only in place; ``names`` and ``units`` are shared, not copied.
+        """
+        for arr in (x, u, nu, p, xdot, y):
             arr.setflags(write=False)
-        return cls(model.name, xv, uv, nuv, pv, float(t), xdot, y, names, model.units())
+        obj = object.__new__(cls)
+        for key, value in (
+            ("model_name", model_name),
+            ("x", x),
+            ("u", u),
+            ("nu", nu),
+            ("p", p),
+            ("t", float(t)),
+            ("xdot", xdot),
+            ("y", y),
+            ("names", names),
+            ("units", units),
+        ):
+            object.__setattr__(obj, key, value)
+        return obj
 
     def _named(self, kind: str, values: np.ndarray) -> dict[str, float]:
         return {n: float(v) for n, v in zip(self.names[kind], values, strict=True)}

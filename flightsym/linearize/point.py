@@ -22,6 +22,7 @@ Quaternion attitude states are replaced by a three-component body-frame attitude
 
 from __future__ import annotations
 
+import math
 import threading
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
@@ -29,15 +30,17 @@ from typing import Any
 
 import casadi as ca
 import numpy as np
+import scipy.linalg.lapack as _lapack
 
+from flightsym.compiled import casadi_function
 from flightsym.errors import LinearizationError, ShapeError, SpecificationError, UnknownSignalError
 from flightsym.linearize._quaternion import (
     attitude_error_basis,
     attitude_error_projection,
     reduced_state_names,
 )
-from flightsym.model import Model
-from flightsym.operating_point import OperatingPoint
+from flightsym.model import FrozenMapping, Model
+from flightsym.operating_point import OperatingPoint, point_names
 
 __all__ = ["LinearModel", "Linearizer", "linearize_point", "as_operating_point", "EQUILIBRIUM_TOL"]
 
@@ -313,6 +316,16 @@ def as_operating_point(model: Model, point: Any) -> OperatingPoint:
     ``parameters``, ``t``); or a flat mapping ``{name: value}`` of states (all required), inputs (all or
     none; none means zero), disturbances (likewise), parameter overrides and ``t``.
     """
+    op = _point_or_values(model, point)
+    if isinstance(op, OperatingPoint):
+        return op
+    x, u, nu, p, t = op
+    return OperatingPoint.from_model(model, x, u, nu, p, t)
+
+
+def _point_or_values(model: Model, point: Any) -> OperatingPoint | tuple:
+    """``point`` as an :class:`OperatingPoint`, or, for a mapping of values, the validated
+    ``(x, u, nu, p, t)`` arrays without evaluating f and h (see :func:`as_operating_point`)."""
     depth = 0
     while (
         not isinstance(point, (OperatingPoint, Mapping)) and hasattr(point, "operating_point") and depth < 3
@@ -340,7 +353,7 @@ def as_operating_point(model: Model, point: Any) -> OperatingPoint:
         unknown = [k for k in point if k not in _POINT_KEYS]
         if unknown:
             raise UnknownSignalError(str(unknown[0]), "operating-point key", _POINT_KEYS)
-        return OperatingPoint.from_model(
+        return _values(
             model,
             point["states"],
             point.get("inputs") or None,
@@ -363,7 +376,7 @@ def as_operating_point(model: Model, point: Any) -> OperatingPoint:
                 model.states.names + model.inputs.names + model.disturbances.names + model.parameters.names
             )
             raise UnknownSignalError(str(key), "signal", known + ("t",))
-    return OperatingPoint.from_model(
+    return _values(
         model,
         groups["states"],
         groups["inputs"] or None,
@@ -371,6 +384,13 @@ def as_operating_point(model: Model, point: Any) -> OperatingPoint:
         groups["parameters"] or None,
         t,
     )
+
+
+def _values(model: Model, x: Any, u: Any, nu: Any, p: Any, t: float) -> tuple:
+    xv, uv, nuv, pv = OperatingPoint.validated_values(model, x, u, nu, p)
+    if not math.isfinite(t):
+        raise ShapeError("time t must be finite")
+    return xv, uv, nuv, pv, float(t)
 
 
 # ---------------------------------------------------------------------------------------------------
@@ -403,6 +423,29 @@ def _unpack(buf: np.ndarray, layout: list[tuple[int, int, int]]) -> list[np.ndar
     return out
 
 
+def _singular_samples(E: np.ndarray, finite: np.ndarray) -> np.ndarray:
+    """Indices of the ``(N, n, n)`` mass matrices that are non-finite or have ``s_min <= SINGULAR_E_RTOL s_max``.
+
+    Most mass matrices are strictly diagonally dominant (identity-like), for which Varah's bound
+    ``|E⁻¹|_∞ <= 1 / δ``, ``δ = min_i (|E_ii| - Σ_j≠i |E_ij|)`` gives ``s_min >= δ / √n`` and
+    ``s_max <= |E|_F``: a sample with ``|E|_F √n / δ < 1e10`` passes the criterion for certain, at
+    elementwise cost.  Only the others get the (exact) SVD check.
+    """
+    n = E.shape[-1]
+    with np.errstate(all="ignore"):
+        absE = np.abs(np.where(finite[:, None, None], E, 0.0))
+        diag = np.diagonal(absE, axis1=1, axis2=2)
+        delta = np.min(2.0 * diag - absE.sum(axis=2), axis=1, initial=np.inf)
+        fro = np.sqrt(np.einsum("nij,nij->n", absE, absE))
+        sure = finite & (delta > 0) & (fro * math.sqrt(n) < 1e10 * delta)
+    check = np.flatnonzero(~sure)
+    if not check.size:
+        return check
+    ok = finite[check]
+    s = np.linalg.svd(np.where(ok[:, None, None], E[check], 0.0), compute_uv=False)
+    return check[~ok | (s[:, -1] <= SINGULAR_E_RTOL * s[:, 0])]
+
+
 class Linearizer:
     """Exact Jacobians of a model compiled once; call it on operating points.
 
@@ -416,27 +459,36 @@ class Linearizer:
     model : Model
     reduce_quaternions : bool
         Replace each quaternion by a three-component attitude error (module docstring).  Default True.
+    jit : bool
+        JIT-compile the packed Jacobian function to machine code (explicit opt-in, see
+        :func:`flightsym.compiled.casadi_function`): ~0.4 s (Navion) to ~1 s (F-16) of compilation once,
+        then 3-20x faster evaluation per point and in batch.  Default False.
     """
 
-    def __init__(self, model: Model, *, reduce_quaternions: bool = True):
+    def __init__(self, model: Model, *, reduce_quaternions: bool = True, jit: bool = False):
         if not isinstance(model, Model):
             raise SpecificationError(f"Linearizer needs a flightsym Model, got {type(model).__name__}")
         self.model = model
+        self.jit = bool(jit)
         self.reduce_quaternions = bool(reduce_quaternions) and bool(model.quaternions)
         S = model.symbols
-        self.A_structure = _structure(ca.jacobian(S.f, S.x))
-        self.B_structure = _structure(ca.jacobian(S.f, S.u))
-        self.G_structure = _structure(ca.jacobian(S.f, S.nu))
-        hC, hD = ca.jacobian(S.h, S.x), ca.jacobian(S.h, S.u)
+        nx, nu, nf = model.nx, model.nu, S.f.shape[0]
+        # One Jacobian of [f; h] with respect to [ζ; u; ν]: h shares most of its graph with f, so the
+        # stacked Jacobian evaluates about twice as fast as five separate ones (same values, bit for bit).
+        Jall = ca.jacobian(ca.vertcat(S.f, S.h), ca.vertcat(S.x, S.u, S.nu))
+        A, B, G = Jall[:nf, :nx], Jall[:nf, nx : nx + nu], Jall[:nf, nx + nu :]
+        hC, hD = Jall[nf:, :nx], Jall[nf:, nx : nx + nu]
+        self.A_structure = _structure(A)
+        self.B_structure = _structure(B)
+        self.G_structure = _structure(G)
         args = [S.x, S.u, S.nu, S.p, S.t]
         # For implicit models S.f = -E⁻¹ F(0, ζ, ...) is the model core's symbolic elimination, so its exact
         # Jacobians equal -E⁻¹ ∂F/∂ζ, -E⁻¹ ∂F/∂u, -E⁻¹ ∂F/∂ν at the point; E is returned as well so that a
         # numerically singular E is detected (and reported by name) instead of producing inf/NaN.
-        A, B, G = ca.jacobian(S.f, S.x), ca.jacobian(S.f, S.u), ca.jacobian(S.f, S.nu)
         mats = [S.f, A, B, G, S.h, hC, hD] + ([S.E] if model.implicit else [])
         packed, self._layout = _pack(mats)
-        self.function = ca.Function(
-            f"{model.name}_linearization", args, [packed], ["x", "u", "nu", "p", "t"], ["J"]
+        self.function = casadi_function(
+            f"{model.name}_linearization", args, [packed], ["x", "u", "nu", "p", "t"], ["J"], jit=self.jit
         )
         self._keys = ("f0", "A", "B", "G", "h", "C", "D") + (("E",) if model.implicit else ())
         self._size = int(packed.shape[0])
@@ -444,6 +496,15 @@ class Linearizer:
         self._buffer, self._trigger = self.function.buffer()
         self._out = np.zeros(self._size)
         self._buffer.set_res(0, memoryview(self._out))
+        # argument memory bound once; matrices() copies the point in (the buffer keeps raw pointers)
+        self._args = [
+            np.zeros(n) for n in (model.nx, model.nu, len(model.disturbances), len(model.parameters))
+        ]
+        self._args.append(np.zeros(1))
+        for i, a in enumerate(self._args):
+            self._buffer.set_arg(i, memoryview(a))
+        self._point_names = FrozenMapping(point_names(model))
+        self._units = FrozenMapping(model.units())
         self._maps: dict[int, ca.Function] = {}
         # Quaternion bookkeeping
         self._q_idx = [model.states.indices(q) for q in model.quaternions] if self.reduce_quaternions else []
@@ -542,13 +603,13 @@ class Linearizer:
 
         Arguments are float arrays in declared order (not validated: this is the fast path).
         """
-        args = [np.ascontiguousarray(a, dtype=float) for a in (x, u, nu, p)] + [np.array([float(t)])]
         with self._lock:
-            for i, a in enumerate(args):
-                self._buffer.set_arg(i, memoryview(a))
+            ax, au, anu, ap, at = self._args
+            ax[:], au[:], anu[:], ap[:] = x, u, nu, p
+            at[0] = t
             self._trigger()
-            mats = _unpack(self._out.copy(), self._layout)
-        out = dict(zip(self._keys, mats, strict=True))
+            buf = self._out.copy()
+        out = dict(zip(self._keys, _unpack(buf, self._layout), strict=True))
         out["f0"] = out["f0"].ravel()
         out["h"] = out["h"].ravel()
         if self.model.implicit:
@@ -556,7 +617,12 @@ class Linearizer:
         return out
 
     def _check_E(self, E: np.ndarray, x: np.ndarray) -> None:
-        s = np.linalg.svd(E, compute_uv=False) if np.all(np.isfinite(E)) else np.array([1.0, 0.0])
+        if np.isfinite(E).all():
+            s, info = _lapack.dgesdd(E, compute_uv=0)[1::2]  # numpy's SVD driver, minus its overhead
+            if info != 0:  # pragma: no cover - divide-and-conquer failure: take numpy's path
+                s = np.linalg.svd(E, compute_uv=False)
+        else:
+            s = np.array([1.0, 0.0])
         if s.size and s[-1] <= SINGULAR_E_RTOL * max(s[0], 1e-300):
             raise self._singular_error(E, x)
 
@@ -616,17 +682,28 @@ class Linearizer:
         if self.model.implicit:
             E = res["E"]
             finite = np.all(np.isfinite(E), axis=(1, 2))
-            s = np.linalg.svd(np.where(finite[:, None, None], E, 0.0), compute_uv=False)
-            bad = np.flatnonzero(~finite | (s[:, -1] <= SINGULAR_E_RTOL * s[:, 0]))
+            bad = _singular_samples(E, finite)
             if bad.size:
                 err = self._singular_error(E[bad[0]], xs[bad[0]])
                 raise LinearizationError(f"at sample {int(bad[0])} (of {bad.size} singular): {err}")
         return res
 
     def __call__(self, point: Any) -> LinearModel:
-        """The :class:`LinearModel` at ``point`` (see :func:`as_operating_point`)."""
-        op = as_operating_point(self.model, point)
-        raw = self.matrices(op.x, op.u, op.nu, op.p, op.t)
+        """The :class:`LinearModel` at ``point`` (see :func:`as_operating_point`).
+
+        A point given as values (a mapping) is validated like :func:`as_operating_point` does, but f and h
+        are not evaluated separately: the compiled Jacobian function returns them (``f0``, ``h``) and the
+        attached :class:`OperatingPoint` is built from those.
+        """
+        op = _point_or_values(self.model, point)
+        if isinstance(op, OperatingPoint):
+            raw = self.matrices(op.x, op.u, op.nu, op.p, op.t)
+            return self._assemble(raw, op)
+        x, u, nu, p, t = op
+        raw = self.matrices(x, u, nu, p, t)
+        op = OperatingPoint._trusted(
+            self.model.name, x, u, nu, p, t, raw["f0"].copy(), raw["h"].copy(), self._point_names, self._units
+        )
         return self._assemble(raw, op)
 
     def _assemble(self, raw: Mapping[str, np.ndarray], op: OperatingPoint) -> LinearModel:

@@ -25,6 +25,7 @@ Solvers
 
 from __future__ import annotations
 
+import functools
 import math
 import time
 from collections.abc import Mapping
@@ -32,16 +33,24 @@ from typing import Any
 
 import casadi as ca
 import numpy as np
+import scipy.linalg.lapack as _lapack
 
-from flightsym.errors import NonFiniteInputError, SpecificationError, TrimError, UnknownSignalError
-from flightsym.model import Model
-from flightsym.operating_point import OperatingPoint
+from flightsym.compiled import casadi_function
+from flightsym.errors import (
+    NonFiniteInputError,
+    ShapeError,
+    SpecificationError,
+    TrimError,
+    UnknownSignalError,
+)
+from flightsym.model import FrozenMapping, Model
+from flightsym.operating_point import OperatingPoint, point_names
 from flightsym.trim.conditions import make_spec
 from flightsym.trim.diagnostics import Diagnostics
 from flightsym.trim.result import TrimResult
 from flightsym.trim.spec import TrimSpec, derivative_equation, output_equation
 
-__all__ = ["trim", "check", "TrimProblem", "DEFAULT_TOL"]
+__all__ = ["trim", "check", "TrimProblem", "DEFAULT_TOL", "casadi_function"]
 
 #: Default tolerance on the largest absolute trim-equation residual (model units).
 DEFAULT_TOL = 1e-8
@@ -50,10 +59,11 @@ _KIND_GROUP = {"state": "states", "input": "inputs", "parameter": "parameters"}
 
 
 class _Buffered:
-    """Repeated numeric calls of a CasADi Function through its memory buffers.
+    """Repeated numeric calls of a CasADi Function with dense outputs, through its memory buffers.
 
     ``Function.buffer()`` evaluates on preallocated numpy memory, avoiding the ~50 µs per call that the
-    generic Python call spends converting arguments (a trim makes tens of calls).  Not thread-safe: each
+    generic Python call spends converting arguments (a trim makes tens of calls).  Matrix outputs come back
+    as ``(rows, cols)`` arrays (a copy, so the buffer may be reused).  Not thread-safe: each
     :class:`TrimProblem` owns its buffers, and sweeps build one problem per task.
     """
 
@@ -61,32 +71,25 @@ class _Buffered:
         self._fun = fun
         self._args = [np.zeros(fun.nnz_in(i)) for i in range(fun.n_in())]
         self._res = [np.zeros(fun.nnz_out(i)) for i in range(fun.n_out())]
+        for i in range(fun.n_out()):
+            if not fun.sparsity_out(i).is_dense():
+                raise ValueError(f"output {i} of {fun.name()} must be dense (densify it)")
         self._buf, self._eval = fun.buffer()
         for i, a in enumerate(self._args):
             self._buf.set_arg(i, memoryview(a))
         for i, r in enumerate(self._res):
             self._buf.set_res(i, memoryview(r))
-        self._dense = []
-        for i in range(fun.n_out()):
-            sp = fun.sparsity_out(i)
-            rows, cols = sp.get_triplet()
-            self._dense.append(
-                (sp.size1(), sp.size2(), np.asarray(rows, dtype=int), np.asarray(cols, dtype=int))
-            )
+        self._shape = [(fun.size1_out(i), fun.size2_out(i)) for i in range(fun.n_out())]
 
     def __call__(self, *args: np.ndarray) -> list[np.ndarray]:
         for buf, a in zip(self._args, args, strict=True):
             buf[:] = a
         self._eval()
-        out = []
-        for r, (n1, n2, rows, cols) in zip(self._res, self._dense, strict=True):
-            if n2 == 1 and rows.size == n1:
-                out.append(r.copy())
-            else:
-                d = np.zeros((n1, n2))
-                d[rows, cols] = r
-                out.append(d if n2 > 1 else d[:, 0])
-        return out
+        # CasADi storage is column-major: an (n1, n2) matrix is the C-ordered (n2, n1) array transposed
+        return [
+            r.copy() if n2 == 1 else r.reshape(n2, n1).T.copy()
+            for r, (n1, n2) in zip(self._res, self._shape, strict=True)
+        ]
 
     def __getstate__(self):
         return {"fun": self._fun}
@@ -103,11 +106,16 @@ class TrimProblem:
     model : Model
     spec : TrimSpec
         Its structure (names) is compiled; its values seed :meth:`values` and the default guess.
+    jit : bool
+        JIT-compile the residual, its Jacobian and the operating-point evaluation to machine code (see
+        :func:`casadi_function`): about a second of compilation once, several times faster evaluations
+        after.  Pays off for many trims of one structure (sweeps, repeated warm trims).  Default False.
     """
 
-    def __init__(self, model: Model, spec: TrimSpec):
+    def __init__(self, model: Model, spec: TrimSpec, *, jit: bool = False):
         self.model = model
         self.spec = spec
+        self.jit = bool(jit)
         self._validate(model, spec)
         st, inp, par = model.states, model.inputs, model.parameters
         free: list[tuple[str, str]] = [("state", n) for n in st.names if n not in spec.fixed]
@@ -165,11 +173,17 @@ class TrimProblem:
             if self.ineq_outputs
             else ca.SX(0, 1)
         )
+        # The IPOPT problem is built from these interpreted Functions (never JIT-compiled: IPOPT is the
+        # slow path and its own derivative functions would need compiling too).
         self._fg = ca.Function("trim_g", [z, c], [g])
-        self._fgJ = ca.Function("trim_gJ", [z, c], [g, J])
         self._fineq = ca.Function("trim_ineq", [z, c], [self._ineq])
         self._nlp_cache: dict[Any, ca.Function] = {}
-        self._bg, self._bgJ, self._bineq = _Buffered(self._fg), _Buffered(self._fgJ), _Buffered(self._fineq)
+        hfull = model.functions.h(x, u, nu, w, p, 0.0) if model.ny else ca.SX(0, 1)
+        pt_out = [x, u, p, fx, hfull]
+        self._bg = _Buffered(casadi_function("trim_g", [z, c], [g], jit=self.jit))
+        self._bgJ = _Buffered(casadi_function("trim_gJ", [z, c], [g, ca.densify(J)], jit=self.jit))
+        self._bineq = _Buffered(self._fineq)
+        self._bpoint = _Buffered(casadi_function("trim_point", [z, c], pt_out, jit=self.jit))
 
         # structural check from the sparsity of the exact Jacobian
         sp = J.sparsity()
@@ -196,10 +210,23 @@ class TrimProblem:
             lb.append(lo)
             ub.append(hi)
         self.lb, self.ub = np.array(lb, dtype=float), np.array(ub, dtype=float)
-        z0 = self.default_guess(spec)
+        z0 = self._default_guess(spec)
         self.scale = np.array(
             [spec.scale.get(nm, max(1.0, abs(v))) for nm, v in zip(self.unknowns, z0, strict=True)]
         )
+        # warm starts read the free variables straight from an operating point's concat(x, u, p)
+        offset = {"state": 0, "input": model.nx, "parameter": model.nx + model.nu}
+        self._warm_index = np.array(
+            [offset[kind] + model.group(_KIND_GROUP[kind]).index(nm) for kind, nm in free], dtype=int
+        )
+        self._n_xup = model.nx + model.nu + len(par)
+        self._point_names = FrozenMapping(point_names(model))
+        self._units = FrozenMapping(model.units())
+        self._nu0 = np.zeros(len(model.disturbances))
+        self._nu0.setflags(write=False)
+        self._diagnostics: Diagnostics | None = None
+        # specs are frozen: the value vector and default guess of the last one seen are kept
+        self._last: list | None = None  # [spec, c, default guess or None]
 
     # -- structure ----------------------------------------------------------------------------------
     @staticmethod
@@ -259,6 +286,13 @@ class TrimProblem:
     # -- values -------------------------------------------------------------------------------------
     def values(self, spec: TrimSpec) -> np.ndarray:
         """The value vector ``c`` for a spec of this structure."""
+        return self._values(spec).copy()
+
+    def _values(self, spec: TrimSpec) -> np.ndarray:
+        """``c`` of ``spec`` (read-only), validated and computed once per spec object (specs are frozen)."""
+        last = self._last
+        if last is not None and last[0] is spec:
+            return last[1]
         if not self.compatible(spec):
             raise SpecificationError("the specification's structure differs from the compiled trim problem")
         if spec is not self.spec:
@@ -269,10 +303,21 @@ class TrimProblem:
         vals += [float(pdef[m.parameters.index(n)]) for n in self.fixed_params]
         vals += [spec.derivatives.get(n, 0.0) for n in self.eq_states]
         vals += [spec.outputs[n] for n in self.eq_outputs]
-        return np.array(vals, dtype=float)
+        c = np.array(vals, dtype=float)
+        c.setflags(write=False)
+        self._last = [spec, c, None]
+        return c
 
     def default_guess(self, spec: TrimSpec) -> np.ndarray:
         """Initial guess of the free variables: spec guess, model ``trim_guess`` metadata, defaults, bounds."""
+        last = self._last
+        if last is not None and last[0] is spec:
+            if last[2] is None:
+                last[2] = self._default_guess(spec)
+            return last[2].copy()
+        return self._default_guess(spec)
+
+    def _default_guess(self, spec: TrimSpec) -> np.ndarray:
         m = self.model
         meta = dict(m.metadata.get("trim_guess", {}) or {})
         quat_scalars = {q[3] for q in m.quaternions}
@@ -299,30 +344,39 @@ class TrimProblem:
 
     def guess(self, spec: TrimSpec, warm: Any = None) -> np.ndarray:
         """Default guess overridden by a warm start (a TrimResult, OperatingPoint or ``{name: value}``)."""
-        z0 = self.default_guess(spec)
         if warm is None:
-            return z0
+            return self.default_guess(spec)
         if isinstance(warm, Mapping):
+            z0 = self.default_guess(spec)
             named = dict(warm)
             unknown = [k for k in named if k not in self.kinds]
             if unknown:
                 raise UnknownSignalError(unknown[0], "free variable of the guess", self.unknowns)
-        else:
-            op = getattr(warm, "operating_point", warm)
-            if not isinstance(op, OperatingPoint):
-                raise SpecificationError(
-                    f"guess must be a TrimResult, an OperatingPoint or a mapping, got {type(warm).__name__}"
-                )
-            if op.model_name != self.model.name:
-                raise SpecificationError(f"warm start from model {op.model_name!r}, not {self.model.name!r}")
-            named = {**op.states, **op.inputs, **op.parameters}
-        for i, nm in enumerate(self.unknowns):
-            if nm in named:
-                v = float(named[nm])
-                if not math.isfinite(v):
-                    raise NonFiniteInputError(f"guess {nm!r} is {v}; a finite value is required")
-                z0[i] = min(max(v, self.lb[i]), self.ub[i])
-        return z0
+            for i, nm in enumerate(self.unknowns):
+                if nm in named:
+                    v = float(named[nm])
+                    if not math.isfinite(v):
+                        raise NonFiniteInputError(f"guess {nm!r} is {v}; a finite value is required")
+                    z0[i] = min(max(v, self.lb[i]), self.ub[i])
+            return z0
+        op = getattr(warm, "operating_point", warm)
+        if not isinstance(op, OperatingPoint):
+            raise SpecificationError(
+                f"guess must be a TrimResult, an OperatingPoint or a mapping, got {type(warm).__name__}"
+            )
+        if op.model_name != self.model.name:
+            raise SpecificationError(f"warm start from model {op.model_name!r}, not {self.model.name!r}")
+        xup = np.concatenate((op.x, op.u, op.p))
+        if xup.shape != (self._n_xup,):
+            raise ShapeError(
+                f"warm start: the operating point does not match the signals of model {self.model.name!r}"
+            )
+        z0 = xup[self._warm_index]
+        finite = np.isfinite(z0)
+        if not finite.all():
+            i = int(np.flatnonzero(~finite)[0])
+            raise NonFiniteInputError(f"guess {self.unknowns[i]!r} is {z0[i]}; a finite value is required")
+        return np.minimum(np.maximum(z0, self.lb), self.ub)
 
     # -- numerics -----------------------------------------------------------------------------------
     def residual(self, z: np.ndarray, c: np.ndarray) -> np.ndarray:
@@ -342,59 +396,81 @@ class TrimProblem:
         self, z0: np.ndarray, c: np.ndarray, tol: float, max_iter: int
     ) -> tuple[np.ndarray, int, bool]:
         """Bounded damped Gauss-Newton; returns ``(z, iterations, converged)``."""
+        z, it, ok, _, _ = self._newton(z0, c, tol, max_iter)
+        return z, it, ok
+
+    def _newton(
+        self, z0: np.ndarray, c: np.ndarray, tol: float, max_iter: int
+    ) -> tuple[np.ndarray, int, bool, np.ndarray, np.ndarray]:
+        """:meth:`newton`, also returning ``g`` at the returned ``z`` and the last Jacobian evaluated.
+
+        The Jacobian is the one at ``z`` except after the final polishing step, where it is the one at
+        the point the step started from (within the tolerance of ``z``, so good for the condition number).
+        """
         s = self.scale
         lbw, ubw = self.lb / s, self.ub / s
-        w = np.clip(z0 / s, lbw, ubw)
-        if not len(self.equations):
-            return w * s, 0, True
+        w = np.minimum(np.maximum(z0 / s, lbw), ubw)
         g, J = self.residual_and_jacobian(w * s, c)
+        if not len(self.equations):
+            return w * s, 0, True, g, J
         rn = np.linalg.norm(J * s, axis=1)
         es = np.where(rn > 1e-10, rn, 1.0)
         it = 0
         stall = 0
+        bounded = bool(np.isfinite(lbw).any() or np.isfinite(ubw).any())
         while it < max_iter:
-            if not np.all(np.isfinite(g)):
-                return w * s, it, False
-            if np.max(np.abs(g)) <= tol:
-                return self._polish(w, c, g, J, es, lbw, ubw), it, True
+            gmax = np.abs(g).max()  # NaN and inf propagate
+            if gmax <= tol:
+                z, g = self._polish(w, c, g, J, es, lbw, ubw)
+                return z, it, True, g, J
+            if not math.isfinite(gmax):
+                return w * s, it, False, g, J
             it += 1
             gs = g / es
             Js = (J * s) / es[:, None]
-            grad = Js.T @ gs
-            span = 1e-12 * np.maximum(1.0, np.abs(w))
-            frozen = ((w <= lbw + span) & (grad > 0)) | ((w >= ubw - span) & (grad < 0))
-            act = ~frozen
+            if bounded:
+                grad = Js.T @ gs
+                span = 1e-12 * np.maximum(1.0, np.abs(w))
+                frozen = ((w <= lbw + span) & (grad > 0)) | ((w >= ubw - span) & (grad < 0))
+                n_frozen = int(np.count_nonzero(frozen))
+            else:
+                frozen, n_frozen = None, 0
             phi0 = 0.5 * float(gs @ gs)
             accepted = False
-            step = np.zeros_like(w)
-            if act.any():
-                step[act] = np.linalg.lstsq(Js[:, act], -gs, rcond=None)[0]
+            if n_frozen < w.size:
+                if n_frozen:
+                    act = ~frozen
+                    step = np.zeros_like(w)
+                    step[act] = _lstsq(Js[:, act], -gs)
+                else:
+                    step = _lstsq(Js, -gs)
                 a = 1.0
                 while a > 0.03:
-                    w_new = np.clip(w + a * step, lbw, ubw)
+                    w_new = np.minimum(np.maximum(w + a * step, lbw), ubw)
                     g_new = self.residual(w_new * s, c)
                     gn = g_new / es
-                    if np.all(np.isfinite(gn)) and 0.5 * float(gn @ gn) <= phi0 * (1.0 - 1e-4 * a):
+                    if np.isfinite(gn).all() and 0.5 * float(gn @ gn) <= phi0 * (1.0 - 1e-4 * a):
                         accepted = True
                         break
                     a *= 0.5
                 if not accepted:  # Levenberg-Marquardt steps, increasingly short
+                    act = ~frozen if frozen is not None else np.ones(w.size, dtype=bool)
                     JA = Js[:, act]
                     H = JA.T @ JA
                     mu = 1e-4 * max(float(np.max(np.diag(H))), 1e-12)
                     for _ in range(8):
                         step = np.zeros_like(w)
                         step[act] = np.linalg.solve(H + mu * np.eye(H.shape[0]), -JA.T @ gs)
-                        w_new = np.clip(w + step, lbw, ubw)
+                        w_new = np.minimum(np.maximum(w + step, lbw), ubw)
                         g_new = self.residual(w_new * s, c)
                         gn = g_new / es
-                        if np.all(np.isfinite(gn)) and 0.5 * float(gn @ gn) < phi0:
+                        if np.isfinite(gn).all() and 0.5 * float(gn @ gn) < phi0:
                             accepted = True
                             break
                         mu *= 10.0
             if not accepted:
-                return w * s, it, False
-            moved = np.max(np.abs(w_new - w)) if w.size else 0.0
+                return w * s, it, False, g, J
+            moved = np.abs(w_new - w).max() if w.size else 0.0
             decrease = phi0 - 0.5 * float(gn @ gn)
             w = w_new
             g, J = self.residual_and_jacobian(w * s, c)
@@ -404,20 +480,23 @@ class TrimProblem:
                     break
             else:
                 stall = 0
-        return w * s, it, bool(np.max(np.abs(g)) <= tol)
+        return w * s, it, bool(np.abs(g).max() <= tol), g, J
 
-    def _polish(self, w, c, g, J, es, lbw, ubw) -> np.ndarray:
-        """One more Gauss-Newton step once within tolerance (quadratic convergence makes it nearly exact)."""
+    def _polish(self, w, c, g, J, es, lbw, ubw) -> tuple[np.ndarray, np.ndarray]:
+        """One more Gauss-Newton step once within tolerance (quadratic convergence makes it nearly exact).
+
+        Returns ``(z, g(z))``.
+        """
         s = self.scale
         if not np.any(g):
-            return w * s
+            return w * s, g
         Js = (J * s) / es[:, None]
-        step = np.linalg.lstsq(Js, -g / es, rcond=None)[0]
-        w_new = np.clip(w + step, lbw, ubw)
+        step = _lstsq(Js, -g / es)
+        w_new = np.minimum(np.maximum(w + step, lbw), ubw)
         g_new = self.residual(w_new * s, c)
-        if np.all(np.isfinite(g_new)) and np.linalg.norm(g_new / es) < np.linalg.norm(g / es):
-            return w_new * s
-        return w * s
+        if np.isfinite(g_new).all() and np.linalg.norm(g_new / es) < np.linalg.norm(g / es):
+            return w_new * s, g_new
+        return w * s, g
 
     def _nlp(self, max_iter: int, use_objective: bool) -> ca.Function:
         key = (max_iter, use_objective)
@@ -474,9 +553,28 @@ class TrimProblem:
             str(st.get("return_status")),
         )
 
+    def operating_point(self, z: np.ndarray, c: np.ndarray, spec: TrimSpec) -> OperatingPoint:
+        """The :class:`OperatingPoint` at free variables ``z`` with values ``c`` (of ``spec``).
+
+        States, inputs, parameters, state derivatives and outputs come from one compiled evaluation; a
+        non-finite ``z`` goes through :meth:`OperatingPoint.from_model`, which reports it by name.
+        """
+        if not np.isfinite(z).all():
+            x, u, p = _assemble(self, spec, z)
+            return OperatingPoint.from_model(self.model, x, u, None, p)
+        x, u, p, xdot, y = self._bpoint(z, c)
+        return OperatingPoint._trusted(
+            self.model.name, x, u, self._nu0, p, 0.0, xdot, y, self._point_names, self._units
+        )
+
     # -- diagnostics --------------------------------------------------------------------------------
     def structure(self) -> Diagnostics:
-        """The pre-solve diagnostics: named counts and the structural check."""
+        """The pre-solve diagnostics: named counts and the structural check (computed once)."""
+        if self._diagnostics is None:
+            self._diagnostics = self._structure()
+        return self._diagnostics
+
+    def _structure(self) -> Diagnostics:
         notes = []
         n, m = len(self.unknowns), len(self.equations)
         if n > m and not self.spec.objective:
@@ -515,8 +613,38 @@ class TrimProblem:
 def _condition_number(J: np.ndarray) -> float:
     if J.size == 0:
         return math.nan
-    sv = np.linalg.svd(J, compute_uv=False)
+    if np.isfinite(J).all():
+        sv, info = _lapack.dgesdd(J, compute_uv=0)[1::2]
+        if info != 0:  # pragma: no cover - LAPACK divide-and-conquer failure: take numpy's driver
+            sv = np.linalg.svd(J, compute_uv=False)
+    else:
+        sv = np.linalg.svd(J, compute_uv=False)
     return float(sv[0] / sv[-1]) if sv[-1] > sv[0] * 1e-300 and sv[-1] > 0 else math.inf
+
+
+@functools.lru_cache(maxsize=64)
+def _gelsd_work(m: int, n: int) -> tuple[int, int]:
+    work, iwork, _ = _lapack.dgelsd_lwork(m, n, 1)
+    return max(1, int(work)), max(1, int(iwork))
+
+
+def _lstsq(A: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Minimum-norm least-squares solution of ``A x = b``, as ``numpy.linalg.lstsq(A, b, rcond=None)``.
+
+    Calls LAPACK's SVD-based ``gelsd`` directly, with numpy's default cut-off ``eps * max(m, n)`` for small
+    singular values: the same routine numpy uses (so the same iterates, bit for bit), without the ~25 µs of
+    Python overhead per 11 x 11 solve that ``numpy.linalg.lstsq`` adds.
+    """
+    m, n = A.shape
+    if not (m and n and math.isfinite(float(A.sum() + b.sum()))):
+        return np.linalg.lstsq(A, b, rcond=None)[0]
+    lwork, iwork = _gelsd_work(m, n)
+    bb = np.zeros(max(m, n))
+    bb[:m] = b
+    x, _, _, info = _lapack.dgelsd(A, bb, lwork, iwork, np.finfo(float).eps * max(m, n))
+    if info != 0:  # pragma: no cover - SVD did not converge: let numpy report it
+        return np.linalg.lstsq(A, b, rcond=None)[0]
+    return x[:n]
 
 
 def check(
@@ -568,6 +696,7 @@ def trim(
     raise_on_failure: bool = True,
     problem: TrimProblem | None = None,
     fallback: bool = True,
+    jit: bool = False,
     **arguments: Any,
 ) -> TrimResult:
     """Find an operating point of ``model`` satisfying a condition.
@@ -595,6 +724,9 @@ def trim(
         A compiled problem of the same structure to reuse (sweeps).
     fallback : bool
         With ``method="auto"``, retry a failed Newton solve as an IPOPT feasibility problem.
+    jit : bool
+        JIT-compile the problem built here (see :class:`TrimProblem`); ignored when a compatible
+        ``problem`` is given (its own setting applies).  Worth it only when the problem is reused.
     **arguments
         Condition arguments.
 
@@ -611,9 +743,26 @@ def trim(
         raise SpecificationError(f"max_iter must be a positive integer, got {max_iter!r}")
     spec = _as_spec(model, condition, roles, parameters, arguments)
     if problem is None or problem.model is not model or not problem.compatible(spec):
-        problem = TrimProblem(model, spec)
-    c = problem.values(spec)
+        problem = TrimProblem(model, spec, jit=jit)
+    c = problem._values(spec)
     z0 = problem.guess(spec, guess)
+    return _solve(problem, spec, c, z0, method, tol, max_iter, raise_on_failure, fallback, t0)
+
+
+def _solve(
+    problem: TrimProblem,
+    spec: TrimSpec,
+    c: np.ndarray,
+    z0: np.ndarray,
+    method: str,
+    tol: float,
+    max_iter: int,
+    raise_on_failure: bool,
+    fallback: bool,
+    t0: float,
+) -> TrimResult:
+    """The body of :func:`trim` once the problem, values ``c`` and initial guess ``z0`` are known."""
+    model = problem.model
     diag = problem.structure()
     notes = list(diag.notes)
 
@@ -643,9 +792,12 @@ def trim(
     chosen = "ipopt" if method == "ipopt" or (method == "auto" and needs_nlp) else "newton"
     ipopt_ok, status = True, ""
     z_lsq = None
+    gJ = None  # (g at z, a Jacobian near z) when the solver already has them
     if chosen == "newton":
-        z, iters, converged = problem.newton(z0, c, tol, max_iter)
+        z, iters, converged, g_n, J_n = problem._newton(z0, c, tol, max_iter)
         z_lsq = z
+        if converged:
+            gJ = (g_n, J_n)
         if not converged and method == "auto" and n and fallback:
             zi, it2, ipopt_ok, status = problem.ipopt(z0, c, tol, max_iter, use_objective=False)
             gi = problem.residual(zi, c)
@@ -667,7 +819,7 @@ def trim(
         if not ipopt_ok:
             notes.append(f"IPOPT returned {status}")
 
-    g, J = problem.residual_and_jacobian(z, c)
+    g, J = gJ if gJ is not None else problem.residual_and_jacobian(z, c)
     violated = _violations(problem, spec, z, c, tol)
     success = bool(converged and ipopt_ok and not violated and np.all(np.isfinite(g)))
     nearest: dict[str, float] = {}
@@ -683,14 +835,17 @@ def trim(
         violated = _violations(problem, spec, z, c, tol)
         notes.extend(f"{e} = {v:.6g} violates its bounds [{lo:.6g}, {hi:.6g}]" for e, v, lo, hi in violated)
 
-    residuals = dict(zip(problem.equations, map(float, g), strict=True))
+    residuals = dict(zip(problem.equations, g.tolist(), strict=True))
     span = 1e-9 * problem.scale
+    at_lower = z <= problem.lb + span
+    at_upper = ~at_lower & (z >= problem.ub - span)
     active = {}
     bound_values = {}
-    for i, nm in enumerate(problem.unknowns):
-        if z[i] <= problem.lb[i] + span[i]:
+    for i in np.flatnonzero(at_lower | at_upper):
+        nm = problem.unknowns[i]
+        if at_lower[i]:
             active[nm], bound_values[nm] = "lower", float(problem.lb[i])
-        elif z[i] >= problem.ub[i] - span[i]:
+        else:
             active[nm], bound_values[nm] = "upper", float(problem.ub[i])
     unsatisfied = tuple(e for e, v in residuals.items() if not abs(v) <= tol)
     diag = diag.updated(
@@ -705,8 +860,7 @@ def trim(
         notes=tuple(notes),
     )
 
-    x, u, p = _assemble(problem, spec, z)
-    op = OperatingPoint.from_model(model, x, u, None, p)
+    op = problem.operating_point(z, c, spec)
     max_res = float(np.max(np.abs(g))) if g.size else 0.0
     if not np.isfinite(max_res):
         max_res = math.inf
@@ -717,7 +871,7 @@ def trim(
         arguments=dict(spec.arguments),
         success=success,
         operating_point=op,
-        free=dict(zip(problem.unknowns, map(float, z), strict=True)),
+        free=dict(zip(problem.unknowns, z.tolist(), strict=True)),
         residuals=residuals,
         residual=max_res,
         iterations=int(iters),

@@ -1,8 +1,9 @@
 """Envelope sweeps: trims over a grid of condition arguments and parameters.
 
 The grid is traversed in boustrophedon ("snake") order so that consecutive points are neighbours, and each
-point is warm-started from the last converged one (continuation); a point that fails warm is retried from the
-cold default guess.  A failed point is marked and never loses the others.
+point is warm-started from the last converged one (continuation) -- from the secant extrapolation of the
+last two when the grid keeps moving along one axis; a point that fails warm is retried from the cold default
+guess.  A failed point is marked and never loses the others.
 
 Results are an ``xarray.Dataset`` with one dimension per grid axis, a data variable per state, input and
 output (NaN where the trim failed), and per-point ``success`` (bool), ``status`` (``"ok"``, ``"failed"``:
@@ -20,6 +21,7 @@ from __future__ import annotations
 
 import math
 import os
+import time
 from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import Executor, ProcessPoolExecutor
 from typing import Any
@@ -29,7 +31,7 @@ import numpy as np
 from flightsym.errors import FlightsymError, SpecificationError, UnknownSignalError
 from flightsym.model import Model
 from flightsym.trim.conditions import condition_arguments, make_spec
-from flightsym.trim.solver import DEFAULT_TOL, TrimProblem, trim
+from flightsym.trim.solver import DEFAULT_TOL, TrimProblem, _solve, trim
 
 __all__ = ["sweep", "snake_order"]
 
@@ -46,6 +48,32 @@ def snake_order(shape: Sequence[int]) -> list[tuple[int, ...]]:
     return order
 
 
+def _changed_axis(a: Mapping[str, float], b: Mapping[str, float]) -> str | None:
+    """The single grid coordinate that differs between two points (None if zero or several do)."""
+    diff = [k for k in b if a.get(k) != b[k]]
+    return diff[0] if len(diff) == 1 else None
+
+
+def _predict(history: list, coords: Mapping[str, float], problem: TrimProblem) -> np.ndarray | None:
+    """Secant predictor: extrapolate the free variables of the last two converged points along the grid.
+
+    Only when both were solved with ``problem`` and the grid moved along the same axis for both steps;
+    the step ratio is limited to 2 so that a coarse or uneven axis cannot throw the guess far out.
+    """
+    if len(history) < 2:
+        return None
+    (c0, z0, p0), (c1, z1, p1) = history
+    if p0 is not problem or p1 is not problem:
+        return None
+    axis = _changed_axis(c0, c1)
+    if axis is None or axis != _changed_axis(c1, coords):
+        return None
+    ratio = (coords[axis] - c1[axis]) / (c1[axis] - c0[axis])
+    if not 0.0 < ratio <= 2.0:
+        return None
+    return np.minimum(np.maximum(z1 + ratio * (z1 - z0), problem.lb), problem.ub)
+
+
 def _solve_chunk(
     model: Model,
     condition: str | Callable,
@@ -57,39 +85,41 @@ def _solve_chunk(
     max_iter: int,
     method: str,
     on_point: Callable[[], None] | None = None,
+    jit: bool = False,
 ) -> list:
-    """Solve consecutive grid points with continuation; returns one record per point."""
+    """Solve consecutive grid points with continuation; returns one record per point.
+
+    Each point is started from the secant prediction of the last two converged points when the grid moves
+    along one axis (fewer Newton iterations), else from the last converged point; a predicted start that
+    fails is retried from the last converged point, and a warm failure that is not a saturation from the
+    cold default guess -- so a prediction can only save work, never lose a point.
+    """
     records = []
     prev = None
+    history: list = []  # [(grid coordinates, free variables, problem)] of the last two converged points
     problem: TrimProblem | None = None
     for flat, args, params in tasks:
+        coords = {**args, **params}
         try:
             spec = make_spec(model, condition, {**fixed, **args}, roles)
             spec = spec.with_parameters(**{**parameters, **params})
             if problem is None or not problem.compatible(spec):
-                problem = TrimProblem(model, spec)
-            # warm attempts skip the IPOPT fall-back; a failure that is not a saturation is retried cold
-            res = trim(
-                model,
-                spec,
-                guess=prev,
-                tol=tol,
-                max_iter=max_iter,
-                method=method,
-                raise_on_failure=False,
-                problem=problem,
-                fallback=prev is None,
-            )
-            if not res.success and prev is not None and not res.diagnostics.active_bounds:
-                cold = trim(
-                    model,
-                    spec,
-                    tol=tol,
-                    max_iter=max_iter,
-                    method=method,
-                    raise_on_failure=False,
-                    problem=problem,
+                problem = TrimProblem(model, spec, jit=jit)
+            common = dict(tol=tol, max_iter=max_iter, method=method, raise_on_failure=False, problem=problem)
+            res = None
+            z_pred = _predict(history, coords, problem) if method != "ipopt" else None
+            if z_pred is not None:
+                t0 = time.perf_counter()
+                res = _solve(
+                    problem, spec, problem._values(spec), z_pred, method, tol, max_iter, False, False, t0
                 )
+                if not res.success:
+                    res = None
+            if res is None:
+                # warm attempts skip the IPOPT fall-back; a failure that is not a saturation is retried cold
+                res = trim(model, spec, guess=prev, fallback=prev is None, **common)
+            if not res.success and prev is not None and not res.diagnostics.active_bounds:
+                cold = trim(model, spec, **common)
                 if cold.success or cold.residual < res.residual:
                     res = cold
             op = res.operating_point
@@ -107,6 +137,7 @@ def _solve_chunk(
             )
             if res.success:
                 prev = res
+                history = (history + [(coords, np.fromiter(res.free.values(), float), problem)])[-2:]
         except FlightsymError as exc:
             records.append((flat, "error", f"{type(exc).__name__}: {exc}", None, None, None, math.nan, 0))
         if on_point is not None:
@@ -157,6 +188,7 @@ def sweep(
     max_iter: int = 100,
     method: str = "auto",
     parallel_threshold: int = 5000,
+    jit: bool = False,
 ):
     """Trim ``model`` over a grid of condition arguments and parameters.
 
@@ -178,6 +210,12 @@ def sweep(
         Show a tqdm progress bar (default: for sweeps of 200 points or more when stderr is a terminal).
     tol, max_iter, method
         As for :func:`~flightsym.trim.trim`.
+    parallel_threshold : int
+        Sweeps of at least this many points run on a process pool when no executor is given.
+    jit : bool
+        JIT-compile each chunk's trim problem (see :class:`~flightsym.trim.TrimProblem`): about 1.5 s of
+        compilation per chunk (per worker process) for the F-16 against ~40 % less time per point; worth it
+        for long serial sweeps only.  Default False.
 
     Returns
     -------
@@ -213,7 +251,7 @@ def sweep(
     try:
         if executor is None and npts < parallel_threshold:
             records = _solve_chunk(
-                model, condition, tasks, *common, on_point=(bar.update if bar is not None else None)
+                model, condition, tasks, *common, on_point=(bar.update if bar is not None else None), jit=jit
             )
         else:
             if executor is None:
@@ -221,7 +259,7 @@ def sweep(
             n_chunks = max(1, min(npts, chunks or 4 * (os.cpu_count() or 1)))
             bounds = np.linspace(0, npts, n_chunks + 1).astype(int)
             futures = [
-                executor.submit(_solve_chunk, model, condition, tasks[a:b], *common)
+                executor.submit(_solve_chunk, model, condition, tasks[a:b], *common, jit=jit)
                 for a, b in zip(bounds[:-1], bounds[1:], strict=True)
                 if b > a
             ]
@@ -254,7 +292,9 @@ def sweep(
             # States and inputs keep their names; an output (or any signal) whose name is already taken
             # by a coordinate or an earlier variable (the F-16's output VT echoes its state VT) gets a
             # "_<kind>" suffix, so no column silently overwrites another.
-            key = sig.name if sig.name not in names and sig.name not in data_vars else f"{sig.name}_{kind[:-1]}"
+            key = (
+                sig.name if sig.name not in names and sig.name not in data_vars else f"{sig.name}_{kind[:-1]}"
+            )
             data_vars[key] = (
                 dims,
                 data[kind][:, i].reshape(shape),

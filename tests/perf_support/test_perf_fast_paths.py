@@ -1,0 +1,314 @@
+"""Correctness of the performance code paths (issues 5 and 6): JIT compilation, the trim warm path, the
+linearizer's packed Jacobian and named-value path, the batched singular-E screen and sweep prediction.
+
+Every fast path is checked against the slow path it replaces (numpy's ``lstsq`` / ``svd`` / ``cond``,
+``OperatingPoint.from_model``, separate CasADi Jacobians, interpreted CasADi Functions).  No timing
+assertions: benchmarks live in ``benchmarks/``.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+
+import casadi as ca
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import flightsym
+from flightsym import compiled as compiled_mod
+from flightsym.compiled import casadi_function
+from flightsym.errors import NonFiniteInputError, ShapeError, SpecificationError, UnknownSignalError
+from flightsym.linearize import Linearizer, as_operating_point
+from flightsym.linearize.point import SINGULAR_E_RTOL, _singular_samples
+from flightsym.operating_point import OperatingPoint
+from flightsym.trim import TrimProblem, level, sweep, trim
+from flightsym.trim.solver import _condition_number, _lstsq
+from flightsym.trim.sweep import _predict
+
+
+@pytest.fixture(scope="module")
+def f16():
+    return flightsym.load_model("f16")
+
+
+@pytest.fixture(scope="module")
+def navion():
+    return flightsym.load_model("navion")
+
+
+@pytest.fixture(scope="module")
+def f16_trim(f16):
+    return trim(f16, "level", speed=502.0, altitude=0.0, parameters={"xcg": 0.35})
+
+
+# -- JIT -----------------------------------------------------------------------------------------------
+def test_jit_function_with_interpolant_matches_interpreted_and_leaves_no_files():
+    # A linear interpolant node (what the F-16 tables compile to) plus ordinary arithmetic.
+    table = ca.interpolant("t", "linear", [[0.0, 1.0, 2.0, 4.0]], [0.0, 2.0, 1.0, 5.0])
+    x = ca.SX.sym("x", 2)
+    y = ca.vertcat(table(x[0]) * ca.sin(x[1]), ca.exp(x[0]) - x[1] ** 3)
+    J = ca.densify(ca.jacobian(y, x))
+    tmp = tempfile.gettempdir()
+    before_tmp = {n for n in os.listdir(tmp) if n.startswith("flightsym_jit_")}
+    before_cwd = set(os.listdir("."))
+    plain = casadi_function("probe", [x], [y, J])
+    jitted = casadi_function("probe", [x], [y, J], jit=True)
+    assert {n for n in os.listdir(tmp) if n.startswith("flightsym_jit_")} == before_tmp
+    assert set(os.listdir(".")) == before_cwd
+    for pt in ([0.3, 0.2], [1.5, -1.0], [3.9, 2.5], [-0.5, 0.1], [5.0, 0.0]):  # incl. extrapolation
+        for a, b in zip(plain(pt), jitted(pt), strict=True):
+            np.testing.assert_allclose(np.asarray(b), np.asarray(a), rtol=1e-14, atol=1e-14)
+
+
+def test_jit_without_compiler_is_a_clear_error(monkeypatch):
+    monkeypatch.setattr(compiled_mod.shutil, "which", lambda name: None)
+    x = ca.SX.sym("x")
+    with pytest.raises(SpecificationError, match="C compiler"):
+        casadi_function("nocc", [x], [x**2], jit=True)
+
+
+def test_jit_trim_problem_gives_the_interpreted_trim(f16, f16_trim):
+    # Same F-16 problem, interpreted vs JIT-compiled (interpolant tables inside): identical Newton
+    # iterates up to rounding (observed bit-identical), so the same point, residuals and diagnostics.
+    spec = level(f16, 510.0, 0.0).with_parameters(xcg=0.35)
+    plain = trim(f16, spec, guess=f16_trim, problem=TrimProblem(f16, spec))
+    fast = trim(f16, spec, guess=f16_trim, problem=TrimProblem(f16, spec, jit=True))
+    assert fast.success and plain.success
+    np.testing.assert_allclose(fast.x, plain.x, rtol=1e-13, atol=1e-13)
+    np.testing.assert_allclose(fast.u, plain.u, rtol=1e-13, atol=1e-13)
+    np.testing.assert_allclose(fast.operating_point.y, plain.operating_point.y, rtol=1e-12, atol=1e-12)
+    assert fast.residuals.keys() == plain.residuals.keys()
+    assert fast.residual <= 1e-8
+    assert fast.diagnostics.condition_number == pytest.approx(plain.diagnostics.condition_number, rel=1e-9)
+
+
+def test_jit_linearizer_matches_interpreted(navion):
+    op = trim(navion, "level", speed=176.0, altitude=0.0).operating_point
+    a, b = Linearizer(navion)(op), Linearizer(navion, jit=True)(op)
+    for name in ("A", "B", "G", "C", "D", "f0"):
+        np.testing.assert_allclose(getattr(b, name), getattr(a, name), rtol=1e-13, atol=1e-13)
+    rng = np.random.default_rng(3)
+    xs = op.x + 1e-3 * rng.standard_normal((7, navion.nx))
+    us = np.broadcast_to(op.u, (7, navion.nu))
+    nus, ts = np.zeros((7, len(navion.disturbances))), np.zeros(7)
+    ra = Linearizer(navion).batch(xs, us, nus, op.p, ts)
+    rb = Linearizer(navion, jit=True).batch(xs, us, nus, op.p, ts)
+    for key in ra:
+        np.testing.assert_allclose(rb[key], ra[key], rtol=1e-13, atol=1e-13)
+
+
+# -- trim warm path --------------------------------------------------------------------------------------
+@settings(max_examples=40, deadline=None, derandomize=True)
+@given(
+    m=st.integers(1, 12),
+    n=st.integers(1, 12),
+    rank_drop=st.integers(0, 2),
+    seed=st.integers(0, 2**16),
+)
+def test_lstsq_equals_numpy(m, n, rank_drop, seed):
+    # Oracle: numpy.linalg.lstsq(rcond=None) (the same LAPACK gelsd, called through numpy).
+    rng = np.random.default_rng(seed)
+    A = rng.standard_normal((m, n))
+    r = max(1, min(m, n) - rank_drop)
+    if r < min(m, n):  # a rank-deficient matrix: the minimum-norm solution must be taken
+        A = rng.standard_normal((m, r)) @ rng.standard_normal((r, n))
+    b = rng.standard_normal(m)
+    np.testing.assert_allclose(_lstsq(A, b), np.linalg.lstsq(A, b, rcond=None)[0], rtol=1e-10, atol=1e-12)
+
+
+def test_lstsq_nonfinite_falls_back_to_numpy():
+    A = np.array([[1.0, np.nan], [0.0, 1.0]])
+    with pytest.raises(np.linalg.LinAlgError):
+        np.linalg.lstsq(A, np.ones(2), rcond=None)
+    with pytest.raises(np.linalg.LinAlgError):
+        _lstsq(A, np.ones(2))
+
+
+def test_condition_number_equals_numpy_cond():
+    rng = np.random.default_rng(0)
+    for shape in ((11, 11), (5, 7), (7, 5)):
+        J = rng.standard_normal(shape)
+        assert _condition_number(J) == pytest.approx(np.linalg.cond(J), rel=1e-10)
+    assert _condition_number(np.zeros((3, 3))) == math.inf
+    assert math.isnan(_condition_number(np.zeros((0, 0))))
+
+
+def test_trim_diagnostics_from_the_newton_jacobian(f16, f16_trim):
+    # The condition number is taken from the last Jacobian Newton evaluated (before the polishing step):
+    # it must agree with the 2-norm condition number of the exact Jacobian at the returned point.
+    spec = level(f16, 502.0, 0.0).with_parameters(xcg=0.35)
+    problem = TrimProblem(f16, spec)
+    c = problem.values(spec)
+    z = np.array([f16_trim.free[n] for n in problem.unknowns])
+    _, J = problem.residual_and_jacobian(z, c)
+    assert f16_trim.diagnostics.condition_number == pytest.approx(np.linalg.cond(J), rel=1e-6)
+    assert set(f16_trim.residuals) == set(problem.equations)
+    g = problem.residual(z, c)
+    np.testing.assert_allclose([f16_trim.residuals[e] for e in problem.equations], g, atol=1e-15)
+
+
+def test_trim_operating_point_equals_from_model(f16, f16_trim):
+    # The trim result's point comes from one compiled evaluation; the oracle is the validated public path.
+    op = f16_trim.operating_point
+    ref = OperatingPoint.from_model(f16, op.states, op.inputs, None, op.parameters)
+    for name in ("x", "u", "nu", "p", "xdot", "y"):
+        np.testing.assert_allclose(getattr(op, name), getattr(ref, name), rtol=1e-14, atol=1e-14)
+        assert not getattr(op, name).flags.writeable
+    assert op.names == ref.names and dict(op.units) == dict(ref.units)
+    assert op.as_dict() == ref.as_dict()
+
+
+def test_warm_start_from_point_equals_named_guess(f16, f16_trim):
+    spec = level(f16, 510.0, 0.0).with_parameters(xcg=0.35)
+    problem = TrimProblem(f16, spec)
+    op = f16_trim.operating_point
+    named = {**op.states, **op.inputs, **op.parameters}
+    expected = problem.guess(spec, {k: v for k, v in named.items() if k in problem.kinds})
+    np.testing.assert_array_equal(problem.guess(spec, f16_trim), expected)
+    np.testing.assert_array_equal(problem.guess(spec, op), expected)
+
+
+def test_warm_start_bad_points_are_named(f16, f16_trim):
+    spec = level(f16, 510.0, 0.0).with_parameters(xcg=0.35)
+    problem = TrimProblem(f16, spec)
+    op = f16_trim.operating_point
+    x = np.array(op.x)
+    x[f16.states.index("alpha")] = np.nan
+    bad = OperatingPoint._trusted(
+        op.model_name, x, np.array(op.u), np.array(op.nu), np.array(op.p), 0.0, np.array(op.xdot),
+        np.array(op.y), op.names, op.units,
+    )  # fmt: skip
+    with pytest.raises(NonFiniteInputError, match="alpha"):
+        problem.guess(spec, bad)
+    short = OperatingPoint._trusted(
+        op.model_name, np.array(op.x[:-1]), np.array(op.u), np.array(op.nu), np.array(op.p), 0.0,
+        np.array(op.xdot), np.array(op.y), op.names, op.units,
+    )  # fmt: skip
+    with pytest.raises(ShapeError, match="f16"):
+        problem.guess(spec, short)
+    other = OperatingPoint._trusted(
+        "other", np.array(op.x), np.array(op.u), np.array(op.nu), np.array(op.p), 0.0, np.array(op.xdot),
+        np.array(op.y), op.names, op.units,
+    )  # fmt: skip
+    with pytest.raises(SpecificationError, match="other"):
+        problem.guess(spec, other)
+
+
+def test_values_are_cached_per_spec_but_new_specs_validated(f16):
+    spec = level(f16, 510.0, 0.0).with_parameters(xcg=0.35)
+    problem = TrimProblem(f16, spec)
+    c1 = problem.values(spec)
+    c1[:] = 0.0  # a copy: the cache is not exposed
+    np.testing.assert_array_equal(problem.values(spec), TrimProblem(f16, spec).values(spec))
+    bad = spec.with_parameters(xcg=99.0)
+    with pytest.raises(SpecificationError, match="xcg"):
+        problem.values(bad)
+
+
+# -- linearization ---------------------------------------------------------------------------------------
+def test_stacked_jacobian_equals_separate_jacobians(f16, f16_trim):
+    # Oracle: the five Jacobians built separately with casadi.jacobian (the previous construction).
+    S = f16.symbols
+    fun = ca.Function(
+        "ref",
+        [S.x, S.u, S.nu, S.p, S.t],
+        [ca.jacobian(S.f, v) for v in (S.x, S.u, S.nu)] + [ca.jacobian(S.h, v) for v in (S.x, S.u)],
+    )
+    op = f16_trim.operating_point
+    lin = Linearizer(f16)
+    raw = lin.matrices(op.x, op.u, op.nu, op.p, op.t)
+    ref = [np.asarray(ca.DM(m).full()) for m in fun(op.x, op.u, op.nu, op.p, op.t)]
+    for key, want in zip(("A", "B", "G", "C", "D"), ref, strict=True):
+        np.testing.assert_array_equal(raw[key], want)
+    np.testing.assert_array_equal(
+        lin.A_structure, np.asarray(ca.DM(ca.jacobian(S.f, S.x).sparsity(), 1)) != 0
+    )
+
+
+def test_linearize_named_values_equals_operating_point_path(navion):
+    # From a mapping, f0 and h come from the packed Jacobian function instead of a separate evaluation.
+    op = trim(navion, "level", speed=176.0, altitude=0.0).operating_point
+    named = {**op.states, **op.inputs, "t": 0.0}
+    lin = Linearizer(navion)
+    fast, ref = lin(named), lin(as_operating_point(navion, named))
+    for name in ("A", "B", "C", "D", "G", "f0"):
+        np.testing.assert_array_equal(getattr(fast, name), getattr(ref, name))
+    for name in ("x", "u", "nu", "p", "xdot", "y"):
+        np.testing.assert_allclose(
+            getattr(fast.operating_point, name), getattr(ref.operating_point, name), rtol=1e-13, atol=1e-13
+        )
+    nested = lin(op.as_dict())
+    np.testing.assert_array_equal(nested.A, ref.A)
+
+
+def test_linearize_named_values_bad_input(navion):
+    op = trim(navion, "level", speed=176.0, altitude=0.0).operating_point
+    lin = Linearizer(navion)
+    with pytest.raises(UnknownSignalError, match="nonsense"):
+        lin({**op.states, "nonsense": 1.0})
+    with pytest.raises(ShapeError, match="finite"):
+        lin({**op.states, "t": math.inf})
+    first = navion.states.names[0]
+    with pytest.raises(NonFiniteInputError, match=first):
+        lin({**op.states, first: math.nan})
+
+
+def _svd_singular(E: np.ndarray) -> np.ndarray:
+    finite = np.all(np.isfinite(E), axis=(1, 2))
+    s = np.linalg.svd(np.where(finite[:, None, None], E, 0.0), compute_uv=False)
+    return np.flatnonzero(~finite | (s[:, -1] <= SINGULAR_E_RTOL * s[:, 0]))
+
+
+def test_singular_screen_equals_svd_criterion():
+    # Oracle: the SVD criterion s_min <= SINGULAR_E_RTOL s_max applied to every sample.
+    rng = np.random.default_rng(7)
+    n = 6
+    E = np.eye(n) + 0.05 * rng.standard_normal((40, n, n))  # diagonally dominant: screened out cheaply
+    E[3] = rng.standard_normal((n, n))  # general: SVD-checked, regular
+    E[5] = np.outer(rng.standard_normal(n), rng.standard_normal(n))  # rank one
+    E[8, 2, :] = 0.0  # a zero row
+    E[9] = np.diag([1.0, 1.0, 1e-13, 1.0, 1.0, 1.0])  # dominant but numerically singular
+    E[11, 0, 0] = np.nan
+    E[12, 1, 2] = np.inf
+    E[13] = np.diag([1e9, 1.0, 1.0, 1.0, 1.0, 1e-4])  # dominant, condition 1e13: singular by the criterion
+    finite = np.all(np.isfinite(E), axis=(1, 2))
+    np.testing.assert_array_equal(_singular_samples(E, finite), _svd_singular(E))
+    assert {5, 8, 9, 11, 12, 13} <= set(_singular_samples(E, finite).tolist())
+
+
+# -- sweeps ----------------------------------------------------------------------------------------------
+def test_secant_prediction_rules(f16):
+    spec = level(f16, 510.0, 0.0)
+    problem = TrimProblem(f16, spec)
+    z0, z1 = np.full(len(problem.unknowns), 0.1), np.full(len(problem.unknowns), 0.2)
+    hist = [
+        ({"speed": 400.0, "altitude": 0.0}, z0, problem),
+        ({"speed": 410.0, "altitude": 0.0}, z1, problem),
+    ]
+    pred = _predict(hist, {"speed": 430.0, "altitude": 0.0}, problem)
+    want = np.clip(z1 + 2.0 * (z1 - z0), problem.lb, problem.ub)
+    np.testing.assert_allclose(pred, want)
+    assert _predict(hist, {"speed": 410.0, "altitude": 100.0}, problem) is None  # the snake turned
+    assert _predict(hist, {"speed": 450.0, "altitude": 0.0}, problem) is None  # step ratio 4 > 2
+    assert _predict(hist, {"speed": 405.0, "altitude": 0.0}, problem) is None  # moving back
+    assert _predict(hist[:1], {"speed": 420.0, "altitude": 0.0}, problem) is None
+    other = TrimProblem(f16, spec)
+    assert _predict(hist, {"speed": 420.0, "altitude": 0.0}, other) is None
+
+
+def test_sweep_with_prediction_matches_single_trims(f16):
+    xr = pytest.importorskip("xarray")
+    assert xr is not None
+    speeds, alts = [450.0, 500.0, 550.0, 600.0], [0.0, 5000.0, 10000.0]
+    ds = sweep(f16, "level", {"speed": speeds, "altitude": alts}, parameters={"xcg": 0.35}, progress=False)
+    assert bool(ds["success"].all())
+    for v in (450.0, 600.0):
+        for h in (0.0, 10000.0):
+            ref = trim(f16, "level", speed=v, altitude=h, parameters={"xcg": 0.35})
+            pt = ds.sel(speed=v, altitude=h)
+            for name in ("alpha", "theta", "throttle", "elevator"):
+                assert float(pt[name]) == pytest.approx(ref.free[name], rel=1e-9, abs=1e-10)
