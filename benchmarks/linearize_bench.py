@@ -4,7 +4,7 @@
 ``ratio = peer_s / flightsym_s``).  The model is the bundled Navion trimmed in level flight (falls back to
 the test fixture aircraft if the bundled model or trim is unavailable).  python-control's ``linearize``
 differentiates numerically, so its f is the model's compiled CasADi f wrapped as a Python function.
-JSBSim's ``FGLinearization`` is not compared: jsbsim is not installed here.
+JSBSim's ``FGLinearization`` on imported aircraft is compared in ``jsbsim_bench.py``.
 """
 
 from __future__ import annotations
@@ -174,11 +174,11 @@ def run(quick: bool = True) -> list[dict[str, Any]]:
         {
             "name": "central-difference disagreement",
             "flightsym_s": None,
-            "peer": "jsbsim FGLinearization",
+            "peer": "central differences",
             "peer_s": None,
             "ratio": None,
-            "note": f"max |exact - central difference| = {rep.max_error:.3g}, {len(rep.flagged())} flagged; "
-            "jsbsim is not installed, so no JSBSim comparison",
+            "note": f"max |exact - central difference| = {rep.max_error:.3g}, {len(rep.flagged())} flagged "
+            "(JSBSim's FGLinearization is compared in jsbsim_bench.py)",
         },
     ]
     return rows

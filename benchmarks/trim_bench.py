@@ -2,7 +2,7 @@
 
 ``run(quick)`` returns ``[{name, flightsym_s, peer, peer_s, ratio, note}]`` (seconds per operation;
 ratio = peer_s / flightsym_s, so > 1 means flightsym is faster).  Uses the bundled F-16 (Stevens & Lewis)
-at 502 ft/s, sea level, xcg 0.35.  JSBSim's own trim is reported only when ``jsbsim`` is installed.
+at 502 ft/s, sea level, xcg 0.35.  JSBSim's own trim of imported aircraft is compared in ``jsbsim_bench.py``.
 Benchmarks never fail; they print.
 """
 
@@ -141,16 +141,6 @@ def run(quick: bool = False) -> list[dict]:
             )
         )
 
-    try:
-        import jsbsim  # noqa: F401
-
-        rows.append(
-            _row("jsbsim f16 trim", None, "jsbsim", None, "jsbsim installed but comparison not written")
-        )
-    except ImportError:
-        rows.append(
-            _row("f16 trim vs JSBSim", warm_s, "jsbsim", None, "jsbsim not installed: no reference figure")
-        )
     return rows
 
 
