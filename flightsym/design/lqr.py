@@ -176,7 +176,10 @@ def lqr_design(
     Acl = plant.A - plant.B @ K
     ev = np.linalg.eigvals(Acl)
     ev = ev[np.lexsort((ev.imag, ev.real))]
-    if not np.all(np.isfinite(K)) or np.max(ev.real) >= 0:
+    # A closed-loop eigenvalue of 1e-40 is a marginal mode in floating point, not a stable one: demand a real
+    # part below -1e-9 relative to the size of A (an undamped position or heading state shows up this way).
+    threshold = -1e-9 * max(1.0, float(np.linalg.norm(plant.A, 2)))
+    if not np.all(np.isfinite(K)) or np.max(ev.real) >= threshold:
         raise SpecificationError(
             f"LQR on states {list(plant.states)} and inputs {list(plant.inputs)} does not stabilize the plant "
             f"(closed-loop eigenvalue {ev[-1]:.4g}); the pair (A, B) is not stabilizable or a marginal mode "
