@@ -1,5 +1,6 @@
 """Export to python-control: named signals, dynamics equal to the model's, control's own tools work."""
 
+import casadi as ca
 import control
 import numpy as np
 import pytest
@@ -19,7 +20,7 @@ def pendulum():
     tq = b.input("torque", "1/s^2")
     gust = b.disturbance("gust", "1/s^2")
     b.set_derivative("theta", om)
-    b.set_derivative("omega", -g / length * np.sin(th) - c * om + tq + gust)
+    b.set_derivative("omega", -g / length * ca.sin(th) - c * om + tq + gust)
     b.output("theta_out", th, "rad")
     return b.build()
 
