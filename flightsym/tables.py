@@ -1,4 +1,4 @@
-"""Gridded lookup tables in any number of variables, evaluated through CasADi interpolants.
+"""Gridded lookup tables in any number of variables, as CasADi expressions or interpolant calls.
 
 A :class:`Table` holds breakpoints (one strictly increasing 1-D array per axis) and values on the full
 grid, and evaluates as ``table(x1, x2, ...)`` on numbers, numpy arrays (broadcast against each other,
@@ -30,6 +30,25 @@ Extrapolation (inputs outside ``[breakpoints[0], breakpoints[-1]]`` on some axis
     SX/MX input the table evaluates as ``"clamp"`` (it never returns values beyond the data); check a numeric
     result (a trim point, a simulated trajectory) with :meth:`Table.check_in_range`.
 
+Implementations (how a ``"linear"`` table enters a CasADi graph)
+----------------------------------------------------------------
+``"interpolant"`` (the default)
+    A call node of ``casadi.interpolant`` (the only choice for ``"bspline"``).  Cheap values; every
+    derivative is a call into an interpolant derivative function.
+``"expression"`` (``"linear"`` only)
+    A pure SX expression that performs the interpolant's own arithmetic: along each axis the cell is found
+    with comparisons (the cell ``j`` with ``b[j] <= x < b[j+1]``, the edge cells extended), the cell's
+    breakpoints and corner values are picked out of the data with 0/1 indicator products (exact), and
+    the value is the interpolant's corner sum ``sum_c prod_i w_i(c_i) v_c`` with
+    ``w = 1 - t`` or ``t``, ``t = (x - b[j]) / (b[j+1] - b[j])``, added in the interpolant's corner order.
+    Values are therefore the interpolant's to rounding (bitwise in practice), inside and in
+    extrapolation, and so is the derivative at a breakpoint (the upper cell's slope at interior
+    breakpoints).  Derivatives flow only through ``t`` (comparisons have zero derivative), so Jacobians
+    contain a handful of operations per table instead of calls into interpolant derivative functions.
+    The price is in the value: the picks cost about 6 operations per datum (about 580 instructions for
+    a 12 x 7 table), so value-only evaluations are slower than the interpolant's, graphs and JIT-compiled
+    code are larger; it pays off where Jacobians are evaluated (Newton trims, linearization).
+
 Units are whatever the data carry; the table itself holds no constants.
 """
 
@@ -52,12 +71,14 @@ from flightsym.errors import (
     TableDataError,
 )
 
-__all__ = ["Table", "METHODS", "EXTRAPOLATIONS"]
+__all__ = ["Table", "METHODS", "EXTRAPOLATIONS", "IMPLEMENTATIONS"]
 
 #: Interpolation methods accepted by :meth:`Table.from_grid`.
 METHODS = ("linear", "bspline")
 #: Extrapolation modes accepted by :meth:`Table.from_grid`.
 EXTRAPOLATIONS = ("linear", "clamp", "error")
+#: Implementations accepted by :meth:`Table.from_grid`.
+IMPLEMENTATIONS = ("interpolant", "expression")
 
 
 def _readonly(a: np.ndarray) -> np.ndarray:
@@ -69,6 +90,68 @@ def _readonly(a: np.ndarray) -> np.ndarray:
 def _function_name(name: str) -> str:
     """A valid CasADi Function name derived from the table name."""
     return "table_" + re.sub(r"[^0-9A-Za-z_]", "_", name)
+
+
+def _cell_indicators(x: ca.SX, b: np.ndarray) -> ca.SX:
+    """0/1 indicators (a column) of the cell of ``x``: cell ``j`` holds ``b[j] <= x < b[j+1]``, the edge
+    cells extended.
+
+    This is the interpolant's linear lookup (``casadi_low``): below ``b[1]`` the first cell, from ``b[-2]``
+    on the last one, and at an interior breakpoint the cell above it.
+    """
+    above = [x >= float(bk) for bk in b[1:-1]]  # above[k - 1] is [x >= b[k]], k = 1 .. n-2
+    return ca.vertcat(1.0, *above) - ca.vertcat(*above, 0.0)
+
+
+def _pick(constants: np.ndarray, indicators: ca.SX) -> ca.SX:
+    """Rows of ``constants @ indicators``: the column of the cell whose indicator is 1.
+
+    Products with 0/1 are exact and every other term is an exact zero, so the pick is exact; the matrix is
+    made sparse so that zero data cost nothing.
+    """
+    return ca.mtimes(ca.sparsify(ca.DM(np.atleast_2d(constants))), indicators)
+
+
+def _multilinear_expression(xs: Sequence[ca.SX], bps: Sequence[np.ndarray], values: np.ndarray) -> ca.SX:
+    """The linear interpolant's value as an SX expression, with the same arithmetic and corner order.
+
+    Per axis ``i`` the cell ``j_i`` and ``t_i = (x_i - b[j_i]) / (b[j_i + 1] - b[j_i])`` (linear
+    extrapolation for ``t_i`` outside [0, 1]); the result is ``sum_c (prod_i w_i) v[j + c]`` over the
+    corners ``c`` in {0, 1}^n with the first axis toggling fastest, ``w_i = 1 - t_i`` or ``t_i``.
+    """
+    ndim = len(bps)
+    inds = [_cell_indicators(x, b) for x, b in zip(xs, bps, strict=True)]
+    t = []
+    for x, b, ind in zip(xs, bps, inds, strict=True):
+        left = _pick(b[:-1], ind)
+        width = _pick(np.diff(b), ind)
+        t.append((x - left) / width)
+    # Corner values v[j + c], picked along the last axis first.  A block holds the data over axes
+    # 0..axis (the later axes' corners chosen) as a (prod(sizes[:axis]), sizes[axis]) matrix, rows
+    # flattened column-major; picking along ``axis`` leaves a column, reshaped into the next block.
+    sizes = [b.size for b in bps]
+    data = ca.sparsify(ca.DM(np.reshape(values, (-1, sizes[-1]), order="F")))
+    corner: dict[tuple[int, ...], Any] = {(): data}
+    for axis in range(ndim - 1, -1, -1):
+        n = sizes[axis]
+        rows = int(np.prod(sizes[: axis - 1])) if axis > 0 else 1
+        corner = {
+            (c, *key): ca.reshape(ca.mtimes(block[:, c : c + n - 1], inds[axis]), rows, -1)
+            for key, block in corner.items()
+            for c in (0, 1)
+        }
+    out = 0.0
+    for bits in _corner_order(ndim):
+        w = 1.0
+        for i, ci in enumerate(bits):
+            w = w * (t[i] if ci else 1.0 - t[i])
+        out = out + w * corner[bits]
+    return out
+
+
+def _corner_order(ndim: int) -> list[tuple[int, ...]]:
+    """Corners of the unit cell in the interpolant's order (a binary counter, axis 0 least significant)."""
+    return [tuple((k >> i) & 1 for i in range(ndim)) for k in range(2**ndim)]
 
 
 @dataclass(frozen=True, eq=False)
@@ -90,6 +173,8 @@ class Table:
         ``"linear"``, ``"clamp"`` or ``"error"``.
     axis_names : tuple of str
         Names of the table inputs (used in error messages), ``("x1", "x2", ...)`` unless given.
+    implementation : str
+        ``"interpolant"`` or ``"expression"`` (how the table enters CasADi graphs).
     """
 
     name: str
@@ -98,6 +183,7 @@ class Table:
     method: str
     extrapolation: str
     axis_names: tuple[str, ...]
+    implementation: str = "interpolant"
     _function: ca.Function = field(init=False, repr=False, compare=False)
 
     @classmethod
@@ -110,6 +196,7 @@ class Table:
         extrapolation: str = "linear",
         name: str = "table",
         axis_names: Sequence[str] | None = None,
+        implementation: str = "interpolant",
     ) -> Table:
         """Build a table from breakpoints and gridded values.
 
@@ -128,6 +215,10 @@ class Table:
             Table name for messages.
         axis_names : sequence of str, optional
             Input names for messages, e.g. ``("alpha", "mach")``.
+        implementation : {"interpolant", "expression"}
+            How the table enters CasADi graphs (see the module docstring).  ``"expression"`` is for
+            ``"linear"`` tables; both give the same values (bitwise in practice) and the same one-sided
+            derivatives, the choice affects only evaluation, build and JIT-compile cost.
 
         Returns
         -------
@@ -139,7 +230,8 @@ class Table:
             Non-monotonic, non-finite or too short breakpoints, values of the wrong shape or non-finite
             values; the message names the table and the axis.
         ModelDefinitionError
-            Unknown ``method`` or ``extrapolation``, or ``axis_names`` of the wrong length.
+            Unknown ``method``, ``extrapolation`` or ``implementation``, ``"expression"`` asked for a
+            ``"bspline"`` table, or ``axis_names`` of the wrong length.
         """
         if isinstance(breakpoints, np.ndarray) and breakpoints.ndim == 1:
             breakpoints = [breakpoints]
@@ -150,6 +242,7 @@ class Table:
             method=method,
             extrapolation=extrapolation,
             axis_names=tuple(axis_names) if axis_names is not None else (),
+            implementation=implementation,
         )
 
     def __post_init__(self) -> None:
@@ -162,6 +255,16 @@ class Table:
             raise ModelDefinitionError(
                 f"table {name!r}: unknown extrapolation {self.extrapolation!r}; "
                 f"expected one of {EXTRAPOLATIONS}"
+            )
+        if self.implementation not in IMPLEMENTATIONS:
+            raise ModelDefinitionError(
+                f"table {name!r}: unknown implementation {self.implementation!r}; "
+                f"expected one of {IMPLEMENTATIONS}"
+            )
+        if self.implementation == "expression" and self.method != "linear":
+            raise ModelDefinitionError(
+                f"table {name!r}: implementation 'expression' is available for method 'linear' only, "
+                f"got method {self.method!r}; use 'interpolant'"
             )
         if len(self.breakpoints) == 0:
             raise TableDataError(f"table {name!r}: at least one breakpoint axis is required")
@@ -223,6 +326,13 @@ class Table:
         grid = [list(b) for b in self.breakpoints]
         flat = self.values.ravel(order="F")  # CasADi: first axis varies fastest
         fname = _function_name(self.name)
+        if self.implementation == "expression":
+            x = ca.SX.sym("x", self.ndim)
+            xs = [x[i] for i in range(self.ndim)]
+            if self.extrapolation != "linear":  # "clamp", and "error" for symbolic input
+                xs = [ca.fmin(ca.fmax(xi, b[0]), b[-1]) for xi, b in zip(xs, self.breakpoints, strict=True)]
+            out = _multilinear_expression(xs, self.breakpoints, self.values)
+            return ca.Function(fname, [x], [out], ["x"], ["y"])
         if self.method == "linear":
             raw = ca.interpolant(fname + "_raw", "linear", grid, flat)
         else:
@@ -328,5 +438,5 @@ class Table:
         sizes = "x".join(str(b.size) for b in self.breakpoints)
         return (
             f"Table(name={self.name!r}, axes={self.axis_names}, grid={sizes}, method={self.method!r}, "
-            f"extrapolation={self.extrapolation!r})"
+            f"extrapolation={self.extrapolation!r}, implementation={self.implementation!r})"
         )

@@ -227,3 +227,121 @@ def test_table_is_frozen_and_data_read_only():
     assert table.ndim == 1
     assert "odd name" in repr(table)
     assert isinstance(table.function, ca.Function)
+
+
+# ------------------------------------------------------------------ implementation="expression" vs "interpolant"
+# Oracle: CasADi's own linear interpolant (implementation="interpolant"), whose arithmetic the expression
+# reproduces; values are required to agree to 1e-13 relative (in practice bitwise), Jacobians to 1e-12.
+
+
+def _pair(sizes, extrapolation="linear"):
+    bps, values = _random_grid(sizes)
+    expr = Table.from_grid(bps, values, extrapolation=extrapolation, name="e", implementation="expression")
+    interp = Table.from_grid(bps, values, extrapolation=extrapolation, name="i", implementation="interpolant")
+    return bps, values, expr, interp
+
+
+def _with_nodes(bps, pts):
+    mesh = np.stack([m.ravel() for m in np.meshgrid(*bps, indexing="ij")], axis=1)
+    return np.vstack([pts, mesh])
+
+
+@pytest.mark.parametrize("sizes", [(2,), (6,), (2, 2), (5, 4), (12, 7), (3, 4, 5), (2, 3, 2, 3)])
+@pytest.mark.parametrize("extrapolation", ["linear", "clamp"])
+def test_expression_values_equal_interpolant_inside_extrapolated_and_at_nodes(sizes, extrapolation):
+    bps, _, expr, interp = _pair(sizes, extrapolation)
+    pts = _with_nodes(bps, _points_around(bps, 300))
+    ye, yi = expr(*pts.T), interp(*pts.T)
+    np.testing.assert_allclose(ye, yi, rtol=1e-13, atol=0)
+    # symbolic SX and MX give the same numbers as the numeric path
+    for sym in (ca.SX, ca.MX):
+        x = sym.sym("x", len(sizes))
+        f = ca.Function("f", [x], [expr(*[x[i] for i in range(len(sizes))])])
+        got = np.array(f.map(pts.shape[0])(pts.T)).ravel()
+        np.testing.assert_allclose(got, yi, rtol=1e-13, atol=0)
+
+
+@pytest.mark.parametrize("sizes", [(6,), (5, 4), (3, 4, 5)])
+@pytest.mark.parametrize("extrapolation", ["linear", "clamp"])
+def test_expression_jacobian_equals_interpolant_jacobian(sizes, extrapolation):
+    bps, _, expr, interp = _pair(sizes, extrapolation)
+    pts = _with_nodes(bps, _points_around(bps, 100))  # nodes: the one-sided slope must be the same one
+    x = ca.SX.sym("x", len(sizes))
+    jac = {
+        k: ca.Function("J", [x], [ca.jacobian(t(*[x[i] for i in range(len(sizes))]), x)])
+        for k, t in (("e", expr), ("i", interp))
+    }
+    je = np.array(jac["e"].map(pts.shape[0])(pts.T))
+    ji = np.array(jac["i"].map(pts.shape[0])(pts.T))
+    assert np.all(np.isfinite(je))
+    np.testing.assert_allclose(je, ji, rtol=1e-12, atol=1e-12 * np.max(np.abs(ji)))
+
+
+def test_expression_derivative_at_breakpoints_is_the_upper_cells_slope_in_2d():
+    a = np.array([0.0, 1.0, 3.0])
+    b = np.array([-1.0, 0.0, 2.0])
+    v = np.array([[0.0, 1.0, 5.0], [2.0, -1.0, 0.5], [4.0, 3.0, -2.0]])
+    table = Table.from_grid([a, b], v, name="kink2", implementation="expression")
+    x = ca.SX.sym("x", 2)
+    jac = ca.Function("J", [x], [ca.jacobian(table(x[0], x[1]), x)])
+    # at the interior node (1, 0): the cell [1, 3] x [0, 2] is used, so the slopes are its edge slopes
+    d = np.array(jac([1.0, 0.0])).ravel()
+    np.testing.assert_allclose(d, [(v[2, 1] - v[1, 1]) / 2.0, (v[1, 2] - v[1, 1]) / 2.0], rtol=1e-14)
+
+
+def test_expression_tables_contain_no_interpolant_calls():
+    bps, values = _random_grid((4, 3))
+    s = ca.SX.sym("s", 2)
+    expr = Table.from_grid(bps, values, name="pure", implementation="expression")
+    interp = Table.from_grid(bps, values, name="called", implementation="interpolant")
+    assert expr.function.is_a("SXFunction")
+    assert "table_pure_raw" not in str(expr(s[0], s[1]))
+    assert "table_called_raw" in str(interp(s[0], s[1]))
+
+
+def test_implementation_default_and_error_extrapolation():
+    bps, values = _random_grid((4,))
+    assert Table.from_grid(bps, values).implementation == "interpolant"
+    assert Table.from_grid(bps, values, method="bspline").implementation == "interpolant"
+    assert "implementation='expression'" in repr(Table.from_grid(bps, values, implementation="expression"))
+    x = np.array([0.0, 1.0, 2.0])
+    table = Table.from_grid(
+        [x], [0.0, 1.0, 4.0], extrapolation="error", name="E", implementation="expression"
+    )
+    with pytest.raises(OutOfRangeError, match="'E'"):
+        table(2.5)
+    s = ca.SX.sym("s")
+    assert float(ca.Function("f", [s], [table(s)])(3.0)) == pytest.approx(4.0)  # symbolic: clamped
+
+
+def test_bad_implementation_raises():
+    bp = [np.array([0.0, 1.0, 2.0])]
+    with pytest.raises(
+        ModelDefinitionError, match="unknown implementation 'fast'.*'t'|'t'.*unknown implementation"
+    ):
+        Table.from_grid(bp, [0.0, 1.0, 0.0], implementation="fast", name="t")
+    with pytest.raises(ModelDefinitionError, match="'s'.*'expression' is available for method 'linear' only"):
+        Table.from_grid(bp, [0.0, 1.0, 0.0], method="bspline", implementation="expression", name="s")
+
+
+@pytest.mark.parametrize("sizes", [(5,), (4, 3), (3, 4, 5)])
+def test_expression_matches_scipy_inside_and_extrapolated(sizes):
+    # independent oracle for the expression implementation itself (as the interpolant test above)
+    bps, values = _random_grid(sizes)
+    table = Table.from_grid(bps, values, name="t", implementation="expression")
+    ref = RegularGridInterpolator(bps, values, method="linear", bounds_error=False, fill_value=None)
+    pts = _points_around(bps, 200)
+    np.testing.assert_allclose(table(*pts.T), ref(pts), rtol=0, atol=1e-12)
+
+
+def test_expression_derivative_at_interior_breakpoint_is_finite_one_sided_slope():
+    x = np.array([0.0, 1.0, 2.0, 4.0])
+    y = np.array([0.0, 2.0, 3.0, -1.0])
+    table = Table.from_grid([x], y, name="kink", implementation="expression")
+    s = ca.SX.sym("s")
+    jac = ca.Function("J", [s], [ca.jacobian(table(s), s)])
+    for k in (1, 2):
+        right = (y[k + 1] - y[k]) / (x[k + 1] - x[k])  # the interpolant's choice: the upper cell
+        assert float(jac(x[k])) == pytest.approx(right, rel=1e-14)
+    assert float(jac(x[0])) == pytest.approx(2.0) and float(jac(x[-1])) == pytest.approx(-2.0)
+    assert float(jac(-3.0)) == pytest.approx(2.0) and float(jac(9.0)) == pytest.approx(-2.0)
