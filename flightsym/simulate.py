@@ -25,7 +25,7 @@ import numpy as np
 import scipy.integrate
 import scipy.interpolate
 
-from flightsym.errors import ShapeError, SimulationError, SpecificationError
+from flightsym.errors import ShapeError, SimulationError, SpecificationError, UnknownSignalError
 from flightsym.model import Model
 
 __all__ = ["simulate", "Trajectory"]
@@ -61,8 +61,6 @@ class Trajectory:
             group = m.group(kind)
             if name in group:
                 return arr[:, group.index(name)]
-        from flightsym.errors import UnknownSignalError
-
         raise UnknownSignalError(
             name,
             "trajectory signal",
