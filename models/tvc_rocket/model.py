@@ -13,7 +13,9 @@
     air-relative velocity (wind disturbances ``wind_x``, ``wind_h``); gravity ``mu/(R0 + h)^2``; density of
     the 1976 Standard.  ``aero_moment=True`` adds the normal force ``-qbar S CN_alpha sin(alpha)`` on body z
     acting at the centre of pressure ``x_cp`` ahead of the centre of mass (``x_cp > 0``: aerodynamically
-    unstable).
+    unstable).  This variant is data (``DEFAULTS``, descriptions, roles) passed to the library builder
+    :func:`flightsym.assemble.exercises.vertical_plane_rocket` (gimbal ``mu`` bounded by ``GIMBAL_LIMIT``,
+    wind on, gravitational parameter ``mu_E``), plus the output ``propellant``.
 
 ``environment="space"`` -- Exercise 2.10
     No aerodynamics; rotational kinetics (eq. 2.62) ``J w' + w x J w = tau`` with ``J = diag(Jxx, Jyy, Jyy)``
@@ -37,14 +39,12 @@ from collections.abc import Mapping
 
 import casadi as ca
 
-from flightsym import _backend as B
 from flightsym import rigidbody
+from flightsym.assemble.exercises import RocketParameter, vertical_plane_rocket
 from flightsym.assemble.rigid_body import EULER_ANGLE_NAMES, attitude_rates, attitude_states
-from flightsym.environment import EARTH, US76
 from flightsym.errors import ModelDefinitionError, RotationError
 from flightsym.model import Model, ModelBuilder
 from flightsym.propulsion import exhaust_velocity_from_isp, mass_rate, thrust_body, thrust_torque
-from flightsym.windaxes import alpha_beta
 
 SUMMARY = "thrust-vectoring rocket: Exercise 2.7 vertical plane (drag, optional aero instability, gusts) or 2.10 space"
 
@@ -78,6 +78,32 @@ DEFAULTS = {
 
 _POSITIVE = {"T", "v_e", "m0", "m_dry", "Jxx0", "Jyy0", "S"}
 
+#: Auxiliaries of the vertical-plane variant after the optional ``Z_N, M_aero``.
+_ATMOSPHERE_AUXILIARIES = ("X", "Z", "M", "M_thrust", "qbar", "drag", "mdot", "Jyy")
+
+#: Signal descriptions of the vertical-plane variant that differ from those of Exercise 2.7.
+_ATMOSPHERE_DESCRIPTIONS = {
+    "theta": "pitch attitude of the rocket axis above the horizontal",
+    "mu": "pitch gimbal angle, thrust towards body k (mu1 of eq. 2.106)",
+    "X": "body-x force, thrust plus aerodynamics (eq. 2.108)",
+    "Z": "body-z force, thrust plus aerodynamics (eq. 2.108)",
+    "M": "pitching moment about the centre of mass, body y",
+    "airspeed": "speed relative to the air",
+    "alpha": "angle of attack atan2(Wa, Ua) (eq. 2.117)",
+    "gamma": "flight-path angle (ground velocity)",
+}
+
+#: Roles of the vertical-plane variant besides the common ones of the library builder.
+_ATMOSPHERE_ROLES = {
+    "M": "M",
+    "X": "X",
+    "Z": "Z",
+    "pitch_gimbal": "mu",
+    "mu": "mu",
+    "gust_x": "wind_x",
+    "gust_h": "wind_h",
+}
+
 
 def _check_rocket_parameters(values: Mapping[str, float]) -> None:
     """Positive masses with ``m_dry < m0``; a physical axisymmetric inertia ``(Jxx0, Jyy0, Jyy0)``."""
@@ -92,17 +118,16 @@ def _check_rocket_parameters(values: Mapping[str, float]) -> None:
     rigidbody.validate_inertia(J, "inertia tensor diag(Jxx0, Jyy0, Jyy0)")
 
 
+def _spec(name: str) -> RocketParameter:
+    value, unit, description = DEFAULTS[name]
+    return RocketParameter(value, unit, description, _ILL, 0.0 if name in _POSITIVE else -math.inf)
+
+
 def _parameters(b: ModelBuilder, names: tuple[str, ...]) -> dict[str, ca.SX]:
+    specs = {n: _spec(n) for n in names}
     return {
-        n: b.parameter(
-            n,
-            DEFAULTS[n][0],
-            DEFAULTS[n][1],
-            DEFAULTS[n][2],
-            source=_ILL,
-            lower=0.0 if n in _POSITIVE else -math.inf,
-        )
-        for n in names
+        n: b.parameter(n, s.value, s.unit, s.description, source=s.source, lower=s.lower)
+        for n, s in specs.items()
     }
 
 
@@ -148,110 +173,35 @@ def _inertia_scale(m: ca.SX, mdot: ca.SX, m0: ca.SX) -> tuple[ca.SX, ca.SX]:
 
 
 def _atmosphere(aero_moment: bool, inertia_rate: bool) -> Model:
-    b = ModelBuilder(
-        "tvc_rocket",
-        "thrust-vectoring rocket in a vertical plane (Exercise 2.7)"
-        + (", aerodynamic normal force and moment" if aero_moment else ""),
-        unit_system="SI",
-    )
-    b.state("x", "m", "downrange distance")
-    h = b.state("h", "m", "altitude")
-    U = b.state("U", "m/s", "body-axis velocity along the rocket axis")
-    W = b.state("W", "m/s", "body-axis velocity along body z (in the vertical plane)")
-    Q = b.state("Q", "rad/s", "pitch rate")
-    theta = b.state("theta", "rad", "pitch attitude of the rocket axis above the horizontal")
-    m = b.state("m", "kg", "rocket mass", lower=0.0)
-    mu_g = b.input(
-        "mu",
-        "rad",
-        "pitch gimbal angle, thrust towards body k (mu1 of eq. 2.106)",
-        lower=-GIMBAL_LIMIT,
-        upper=GIMBAL_LIMIT,
-    )
-    wx = b.disturbance("wind_x", "m/s", "horizontal wind (gust) velocity, positive downrange")
-    wh = b.disturbance("wind_h", "m/s", "vertical wind (gust) velocity, positive up")
     names = ("T", "v_e", "m0", "m_dry", "l_T", "Jyy0", "S", "CD") + (
         ("CN_alpha", "x_cp") if aero_moment else ()
     )
-    p = _parameters(b, names)
-    mu_e = b.parameter(
-        "mu_E", EARTH.mu, "m^3/s^2", "gravitational parameter", source="flightsym.environment.EARTH"
+    model = vertical_plane_rocket(
+        {n: _spec(n) for n in names},
+        name="tvc_rocket",
+        description="thrust-vectoring rocket in a vertical plane (Exercise 2.7)"
+        + (", aerodynamic normal force and moment" if aero_moment else ""),
+        gimbal="mu",
+        gimbal_limit=GIMBAL_LIMIT,
+        aero_normal_force=aero_moment,
+        wind=True,
+        inertia_rate=inertia_rate,
+        gravitational_parameter="mu_E",
+        parameter_checks=(_check_rocket_parameters,),
+        auxiliaries=(("Z_N", "M_aero") if aero_moment else ()) + _ATMOSPHERE_AUXILIARIES,
+        descriptions=_ATMOSPHERE_DESCRIPTIONS,
+        extra_roles=_ATMOSPHERE_ROLES,
+        metadata={
+            "environment": "atmosphere",
+            "aero_moment": aero_moment,
+            "equations": "eqs. 2.3-2.4, 2.62 in the plane, 2.106, 2.108, 2.117; Exercise 2.7",
+            "parameters": "illustrative (README.md)",
+        },
     )
-    R0 = b.parameter(
-        "R0", EARTH.radius, "m", "planet radius", source="flightsym.environment.EARTH", lower=0.0
-    )
-    b.add_parameter_check(_check_rocket_parameters)
-
-    st, ct = ca.sin(theta), ca.cos(theta)
-    g = mu_e / (R0 + h) ** 2
-    rho = US76.density(h)
-    # air-relative velocity in body axes: subtract the wind (downrange, up) resolved in body axes
-    Ua = U - (wx * ct + wh * st)
-    Wa = W - (wx * st - wh * ct)
-    va = ca.sqrt(Ua**2 + Wa**2)
-    half_rho_S_v = 0.5 * rho * p["S"] * va  # D (Ua, Wa)/va = half_rho_S_v CD (Ua, Wa): smooth through va = 0
-    T_b = thrust_body(p["T"], mu_g, 0.0)
-    M_thrust = thrust_torque(ca.vertcat(-p["l_T"], 0.0, 0.0), T_b)[1]
-    X = T_b[0] - half_rho_S_v * p["CD"] * Ua
-    Z = T_b[2] - half_rho_S_v * p["CD"] * Wa
-    M = M_thrust
-    if aero_moment:
-        # normal force -qbar S CN_alpha sin(alpha) on body z, sin(alpha) = Wa / va
-        Z_N = -half_rho_S_v * p["CN_alpha"] * Wa
-        M_aero = B.cross(ca.vertcat(p["x_cp"], 0.0, 0.0), ca.vertcat(0.0, 0.0, Z_N))[1]
-        Z = Z + Z_N
-        M = M + M_aero
-        b.auxiliary("Z_N", Z_N, "N", "aerodynamic normal force, body z")
-        b.auxiliary("M_aero", M_aero, "N*m", "aerodynamic pitching moment about the centre of mass")
-    mdot = mass_rate(p["T"], p["v_e"])
-    scale, scale_rate = _inertia_scale(m, mdot, p["m0"])
-    Jyy = p["Jyy0"] * scale
-    Q_rate = (M - (p["Jyy0"] * scale_rate * Q if inertia_rate else 0.0)) / Jyy
-    b.set_derivative("x", U * ct + W * st)
-    b.set_derivative("h", U * st - W * ct)
-    b.set_derivative("U", X / m - g * st - Q * W)
-    b.set_derivative("W", Z / m + g * ct + Q * U)
-    b.set_derivative("Q", Q_rate)
-    b.set_derivative("theta", Q)
-    b.set_derivative("m", mdot)
-
-    b.auxiliary("X", X, "N", "body-x force, thrust plus aerodynamics (eq. 2.108)")
-    b.auxiliary("Z", Z, "N", "body-z force, thrust plus aerodynamics (eq. 2.108)")
-    b.auxiliary("M", M, "N*m", "pitching moment about the centre of mass, body y")
-    b.auxiliary("M_thrust", M_thrust, "N*m", "pitching moment of the deflected thrust l_T T sin(mu)")
-    b.auxiliary("qbar", 0.5 * rho * va**2, "Pa", "dynamic pressure")
-    b.auxiliary("drag", half_rho_S_v * va * p["CD"], "N", "drag rho v^2 S CD / 2")
-    b.auxiliary("mdot", mdot, "kg/s", "mass rate -T / v_e (Exercise 2.7)")
-    b.auxiliary("Jyy", Jyy, "kg*m^2", "current pitch moment of inertia J0 m / m0")
-    alpha, _ = alpha_beta(Ua, 0.0 * Ua, Wa)
-    b.output("airspeed", va, "m/s", "speed relative to the air")
-    b.output("alpha", alpha, "rad", "angle of attack atan2(Wa, Ua) (eq. 2.117)")
+    b = ModelBuilder.extend(model)
     b.output(
-        "gamma", ca.atan2(U * st - W * ct, U * ct + W * st), "rad", "flight-path angle (ground velocity)"
+        "propellant", b.symbol("m") - b.symbol("m_dry"), "kg", "propellant remaining (model valid while > 0)"
     )
-    b.output("propellant", m - p["m_dry"], "kg", "propellant remaining (model valid while > 0)")
-    b.metadata["roles"] = {
-        "speed": "airspeed",
-        "altitude": "h",
-        "alpha": "alpha",
-        "gamma": "gamma",
-        "theta": "theta",
-        "q": "Q",
-        "M": "M",
-        "X": "X",
-        "Z": "Z",
-        "pitch_gimbal": "mu",
-        "mu": "mu",
-        "gust_x": "wind_x",
-        "gust_h": "wind_h",
-        "qbar": "qbar",
-        "S": "S",
-        "mass": "m",
-    }
-    b.metadata["environment"] = "atmosphere"
-    b.metadata["aero_moment"] = aero_moment
-    b.metadata["equations"] = "eqs. 2.3-2.4, 2.62 in the plane, 2.106, 2.108, 2.117; Exercise 2.7"
-    b.metadata["parameters"] = "illustrative (README.md)"
     return b.build()
 
 

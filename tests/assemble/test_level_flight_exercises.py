@@ -14,7 +14,12 @@ from flightsym.assemble.aircraft import (
     aircraft_model,
     illustrative_aircraft_aero,
 )
-from flightsym.assemble.exercises import airplane_horizontal_plane_model, rocket_vertical_plane_model
+from flightsym.assemble.exercises import (
+    RocketParameter,
+    airplane_horizontal_plane_model,
+    rocket_vertical_plane_model,
+    vertical_plane_rocket,
+)
 from flightsym.assemble.level_flight import level_flight_model
 from flightsym.assemble.point_mass import point_mass_model
 from flightsym.environment import EARTH_US, US76, US76_US
@@ -192,3 +197,136 @@ def test_table_data_errors_and_table_aero():
     np.testing.assert_allclose(
         model.state_derivative(x, u), ref.state_derivative(x, u), rtol=1e-12, atol=1e-12
     )
+
+
+# ------------------------------------------------------------------- generic vertical-plane rocket builder
+_ROCKET = {
+    "T": RocketParameter(1.5e5, "N", "thrust", "test", 0.0),
+    "v_e": RocketParameter(2800.0, "m/s", "exhaust speed", "test", 0.0),
+    "m0": RocketParameter(9000.0, "kg", "reference mass", "test", 0.0),
+    "l_T": RocketParameter(6.0, "m", "nozzle hinge behind the c.g.", "test"),
+    "Jyy0": RocketParameter(2.5e5, "kg*m^2", "pitch inertia at m0", "test", 0.0),
+    "S": RocketParameter(1.1, "m^2", "reference area", "test", 0.0),
+    "CD": RocketParameter(0.35, "1", "drag coefficient", "test"),
+    "CN_alpha": RocketParameter(2.2, "1", "normal-force slope", "test"),
+    "x_cp": RocketParameter(-3.0, "m", "centre of pressure ahead of the c.g.", "test"),
+}
+
+
+def _rocket_oracle(p, x, mu1, wx, wh, *, aero, inertia_rate):
+    """Independent form of the vertical-plane equations: the acceleration in the (downrange, up) frame,
+    projected on the rotating body axes x = (cos t, sin t), z = (sin t, -cos t) (dx/dt = -Q z, dz/dt = Q x)."""
+    t, U, W, Q, m, h = x["theta"], x["U"], x["W"], x["Q"], x["m"], x["h"]
+    ex, ez = np.array([math.cos(t), math.sin(t)]), np.array([math.sin(t), -math.cos(t)])
+    v_air = U * ex + W * ez - np.array([wx, wh])  # air-relative velocity, ground frame
+    Ua, Wa = v_air @ ex, v_air @ ez
+    va = math.hypot(Ua, Wa)
+    qbar = 0.5 * float(US76.density(h)) * va**2
+    F = p["T"] * (math.cos(mu1) * ex + math.sin(mu1) * ez) - qbar * p["S"] * p["CD"] * v_air / va
+    M = p["l_T"] * p["T"] * math.sin(mu1)
+    if aero:
+        Z_N = -qbar * p["S"] * p["CN_alpha"] * Wa / va
+        F = F + Z_N * ez
+        M -= p["x_cp"] * Z_N  # (x_cp, 0, 0) x (0, 0, Z_N), body y
+    g = p["mu"] / (p["R0"] + h) ** 2
+    a = F / m + np.array([0.0, -g])
+    mdot = -p["T"] / p["v_e"]
+    J, J_rate = p["Jyy0"] * m / p["m0"], p["Jyy0"] * mdot / p["m0"]
+    return {
+        "x": U * ex[0] + W * ez[0],
+        "h": U * ex[1] + W * ez[1],
+        "U": a @ ex - Q * W,
+        "W": a @ ez + Q * U,
+        "Q": (M - (J_rate * Q if inertia_rate else 0.0)) / J,
+        "theta": Q,
+        "m": mdot,
+    }, {"airspeed": va, "alpha": math.atan2(Wa, Ua)}
+
+
+@pytest.mark.parametrize("aero", [False, True])
+@pytest.mark.parametrize("inertia_rate", [False, True])
+def test_generic_rocket_builder_against_independent_equations(aero, inertia_rate):
+    """vertical_plane_rocket with wind, optional normal force and -J'Q term against _rocket_oracle (rtol 1e-12,
+    same US76 density) at 8 seeded random states; bounds, disturbances and the gimbal name as requested."""
+    params = dict(_ROCKET) if aero else {k: v for k, v in _ROCKET.items() if k not in ("CN_alpha", "x_cp")}
+    model = vertical_plane_rocket(
+        params,
+        name="generic",
+        gimbal="delta",
+        gimbal_limit=0.1,
+        aero_normal_force=aero,
+        wind=True,
+        inertia_rate=inertia_rate,
+        gravitational_parameter="GM",
+        auxiliaries=("X", "Z", "M", "Jyy") + (("Z_N", "M_aero") if aero else ()),
+    )
+    assert model.inputs.names == ("delta",)
+    assert (model.inputs["delta"].lower, model.inputs["delta"].upper) == (-0.1, 0.1)
+    assert model.disturbances.names == ("wind_x", "wind_h")
+    assert model.parameters.names == tuple(params) + ("GM", "R0")
+    assert model.auxiliaries.names == ("X", "Z", "M", "Jyy") + (("Z_N", "M_aero") if aero else ())
+    p = {s.name: s.default for s in model.parameters}
+    p["mu"] = p["GM"]
+    rng = np.random.default_rng(27)
+    for _ in range(8):
+        x = {
+            "x": rng.uniform(-100, 100),
+            "h": rng.uniform(0.0, 20000.0),
+            "U": rng.uniform(50.0, 600.0),
+            "W": rng.uniform(-30.0, 30.0),
+            "Q": rng.uniform(-0.1, 0.1),
+            "theta": rng.uniform(0.2, 1.5),
+            "m": rng.uniform(4000.0, 9000.0),
+        }
+        mu1, wx, wh = rng.uniform(-0.1, 0.1), rng.uniform(-20, 20), rng.uniform(-10, 10)
+        ev = model.evaluate(x, {"delta": mu1}, {"wind_x": wx, "wind_h": wh})
+        xd, out = _rocket_oracle(p, x, mu1, wx, wh, aero=aero, inertia_rate=inertia_rate)
+        for n, v in xd.items():
+            assert ev["xdot"][n] == pytest.approx(v, rel=1e-12, abs=1e-12), n
+        for n, v in out.items():
+            assert ev["outputs"][n] == pytest.approx(v, rel=1e-12), n
+        assert ev["auxiliaries"]["Jyy"] == pytest.approx(p["Jyy0"] * x["m"] / p["m0"], rel=1e-14)
+
+
+def test_generic_rocket_builder_defaults_are_exercise_2_7_and_smooth_at_rest():
+    """The builder's defaults with the exercise's data give rocket_vertical_plane_model; at rest (v = 0) the
+    drag vanishes smoothly: X = T cos mu1, U' = T/m - g when vertical (closed form, rel 1e-14)."""
+    ref = rocket_vertical_plane_model()
+    specs = {
+        s.name: RocketParameter(s.default, s.unit, s.description, s.source, s.lower)
+        for s in ref.parameters
+        if s.name not in ("mu", "R0")
+    }
+    model = vertical_plane_rocket(specs)
+    for kind in ("states", "inputs", "disturbances", "parameters", "outputs", "auxiliaries"):
+        assert model.group(kind).signals == ref.group(kind).signals, kind
+    assert dict(model.metadata) == dict(ref.metadata)
+    p = {s.name: s.default for s in ref.parameters}
+    x = {"x": 0.0, "h": 0.0, "U": 0.0, "W": 0.0, "Q": 0.0, "theta": math.pi / 2, "m": p["m0"]}
+    ev = ref.evaluate(x, {"mu1": 0.01})
+    assert ev["auxiliaries"]["X"] == pytest.approx(p["T"] * math.cos(0.01), rel=1e-14)
+    assert ev["auxiliaries"]["drag"] == 0.0
+    g0 = p["mu"] / p["R0"] ** 2
+    assert ev["xdot"]["U"] == pytest.approx(p["T"] * math.cos(0.01) / p["m0"] - g0, rel=1e-14)
+
+
+def test_generic_rocket_builder_bad_input_is_named():
+    base = {k: v for k, v in _ROCKET.items() if k not in ("CN_alpha", "x_cp")}
+    with pytest.raises(ModelDefinitionError, match=r"missing rocket parameters \['CN_alpha', 'x_cp'\]"):
+        vertical_plane_rocket(base, aero_normal_force=True)
+    with pytest.raises(ModelDefinitionError, match=r"missing rocket parameters \['CD'\]"):
+        vertical_plane_rocket({k: v for k, v in base.items() if k != "CD"})
+    with pytest.raises(ModelDefinitionError, match="parameter 'S' must be a RocketParameter"):
+        vertical_plane_rocket({**base, "S": (1.0, "m^2", "area")})
+    for flag in ("aero_normal_force", "wind", "inertia_rate"):
+        with pytest.raises(ModelDefinitionError, match=flag):
+            vertical_plane_rocket(base, **{flag: 1})
+    for bad in (0.0, -0.1, math.inf, math.nan, True, "5deg"):
+        with pytest.raises(ModelDefinitionError, match="gimbal_limit"):
+            vertical_plane_rocket(base, gimbal_limit=bad)
+    with pytest.raises(ModelDefinitionError, match="unknown auxiliary 'lift'"):
+        vertical_plane_rocket(base, auxiliaries=("X", "lift"))
+    with pytest.raises(ModelDefinitionError, match="auxiliary 'Z_N' needs aero_normal_force=True"):
+        vertical_plane_rocket(base, auxiliaries=("Z_N",))
+    with pytest.raises(ModelDefinitionError, match="unknown signal 'beta'"):
+        vertical_plane_rocket(base, descriptions={"beta": "sideslip"})
