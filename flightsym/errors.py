@@ -50,7 +50,7 @@ class UnknownSignalError(FlightsymError, KeyError):
         self.kind = kind
         self.known = tuple(known)
         listing = ", ".join(self.known) if self.known else "none"
-        super().__init__(f"unknown {kind} {name!r}; known {kind}s: {listing}")
+        super().__init__(f"unknown {kind} {name!r}; known: {listing}")
 
     def __str__(self) -> str:  # KeyError would otherwise repr() the message
         return str(self.args[0])
