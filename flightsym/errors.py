@@ -28,6 +28,8 @@ __all__ = [
     "SimulationError",
     "ConvergenceError",
     "ModelNotFoundError",
+    "MissingDependencyError",
+    "optional_import",
     "SingularityWarning",
     "GimbalLockWarning",
     "ExtrapolationWarning",
@@ -127,6 +129,23 @@ class ConvergenceError(FlightsymError, RuntimeError):
 
 class ModelNotFoundError(FlightsymError, LookupError):
     """No bundled or importable model has the requested name."""
+
+
+class MissingDependencyError(FlightsymError, ImportError):
+    """An optional dependency (an install extra) is needed for the requested feature."""
+
+
+def optional_import(module: str, extra: str, feature: str):
+    """Import an optional dependency, or raise :class:`MissingDependencyError` saying how to install it."""
+    import importlib
+
+    try:
+        return importlib.import_module(module)
+    except ImportError:
+        raise MissingDependencyError(
+            f"{feature} needs the optional package {module.split('.')[0]!r}: "
+            f"install it with  python -m pip install 'flightsym[{extra}]'"
+        ) from None
 
 
 class SingularityWarning(UserWarning):

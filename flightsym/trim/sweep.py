@@ -28,7 +28,7 @@ from typing import Any
 
 import numpy as np
 
-from flightsym.errors import FlightsymError, SpecificationError, UnknownSignalError
+from flightsym.errors import FlightsymError, SpecificationError, UnknownSignalError, optional_import
 from flightsym.model import Model
 from flightsym.trim.conditions import condition_arguments, make_spec
 from flightsym.trim.solver import DEFAULT_TOL, TrimProblem, _solve, trim
@@ -207,7 +207,8 @@ def sweep(
     chunks : int, optional
         Number of contiguous chunks for parallel runs (default: 4 per CPU).
     progress : bool, optional
-        Show a tqdm progress bar (default: for sweeps of 200 points or more when stderr is a terminal).
+        Show a tqdm progress bar (default: for sweeps of 200 points or more when stderr is a terminal and
+        tqdm is installed).
     tol, max_iter, method
         As for :func:`~flightsym.trim.trim`.
     parallel_threshold : int
@@ -221,7 +222,7 @@ def sweep(
     -------
     xarray.Dataset
     """
-    import xarray as xr
+    xr = optional_import("xarray", "sweep", "an envelope sweep (its result is an xarray Dataset)")
 
     fixed = dict(fixed or {})
     parameters = dict(parameters or {})
@@ -236,13 +237,15 @@ def sweep(
         tasks.append((int(np.ravel_multi_index(idx, shape)), args, params))
     npts = len(tasks)
     if progress is None:
+        import importlib.util
         import sys
 
-        progress = npts >= 200 and sys.stderr.isatty()
+        # automatic bar: only on a terminal, and only when tqdm is installed (an explicit progress=True
+        # without tqdm is an error naming the extra)
+        progress = npts >= 200 and sys.stderr.isatty() and importlib.util.find_spec("tqdm") is not None
     bar = None
     if progress:
-        from tqdm.auto import tqdm
-
+        tqdm = optional_import("tqdm.auto", "sweep", "a sweep progress bar").tqdm
         bar = tqdm(total=npts, desc=f"trim sweep {model.name}", unit="pt")
 
     common = (roles, fixed, parameters, tol, max_iter, method)

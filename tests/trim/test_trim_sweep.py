@@ -89,3 +89,12 @@ def test_sweep_bad_input(jet):
     # an invalid point is an "error" status, not an exception that loses the sweep
     ds = sweep(jet, "level", {"speed": [-5.0, 150.0]})
     assert ds["status"].values.tolist() == ["error", "ok"]
+
+
+def test_missing_optional_dependency_names_the_extra():
+    from flightsym.errors import MissingDependencyError, optional_import
+
+    with pytest.raises(MissingDependencyError, match=r"needs the optional package 'no_such_pkg'.*flightsym\[sweep\]"):
+        optional_import("no_such_pkg.sub", "sweep", "an envelope sweep")
+    assert issubclass(MissingDependencyError, ImportError)
+    assert optional_import("xarray", "sweep", "an envelope sweep").__name__ == "xarray"
