@@ -77,14 +77,14 @@ def _names() -> list[str]:
 
 #: Prefix of the names of JSBSim aircraft (``"jsbsim:c172x"``), built by :mod:`flightsym.io.jsbsim`.
 JSBSIM_PREFIX = "jsbsim:"
+JSBSIM_SUMMARY = "JSBSim aircraft imported from its XML (FCS bypassed; surfaces and thrust are inputs)"
 
 
 def _jsbsim_infos() -> list[ModelInfo]:
     # names only (a directory listing, no parsing) so that `flightsym models` stays fast
     from flightsym.io.jsbsim import aircraft_path, jsbsim_aircraft_names
 
-    summary = "JSBSim aircraft imported from its XML (FCS bypassed; surfaces and thrust are inputs)"
-    return [ModelInfo(JSBSIM_PREFIX + n, summary, aircraft_path(n)) for n in jsbsim_aircraft_names()]
+    return [ModelInfo(JSBSIM_PREFIX + n, JSBSIM_SUMMARY, aircraft_path(n)) for n in jsbsim_aircraft_names()]
 
 
 def list_models() -> list[ModelInfo]:
@@ -102,7 +102,7 @@ def model_info(name: str) -> ModelInfo:
         from flightsym.io.jsbsim import aircraft_path
 
         path = aircraft_path(name[len(JSBSIM_PREFIX) :])
-        return ModelInfo(name, "JSBSim aircraft imported from its XML (FCS bypassed)", path)
+        return ModelInfo(name, JSBSIM_SUMMARY, path)
     mod = _module(name)
     return ModelInfo(name, str(getattr(mod, "SUMMARY", "")), models_directory() / name)
 
