@@ -68,7 +68,7 @@ def test_dask_client_executor(jet):  # pragma: no cover - optional
     from dask.distributed import Client, LocalCluster
 
     with (
-        LocalCluster(n_workers=1, threads_per_worker=1, processes=False) as cluster,
+        LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None) as cluster,
         Client(cluster) as client,
     ):
         ds = sweep(jet, "level", {"speed": [120.0, 150.0]}, executor=client.get_executor())
