@@ -16,10 +16,10 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from rigid_body_crosscheck import assert_matches_rigid_body, stevens_vb_jacobian
 
 from flightsym import rotations
 from flightsym.assemble import aircraft_wind as aw
-from flightsym.assemble.rigid_body import rigid_body_model
 from flightsym.errors import ModelDefinitionError, SpecificationError
 from flightsym.library import load_model, models_directory
 
@@ -304,75 +304,14 @@ def test_sideslip_derivatives_at_zero_beta(exact):
 # ------------------------------------------------------------- cross-check with the generic 6-DOF
 
 
-def _stevens_vb_jacobian(VT, a, bt):
-    ca_, sa, cb, sb = math.cos(a), math.sin(a), math.cos(bt), math.sin(bt)
-    return np.array(
-        [
-            [ca_ * cb, -VT * sa * cb, -VT * ca_ * sb],
-            [sb, 0.0, VT * cb],
-            [sa * cb, VT * ca_ * cb, -VT * sa * sb],
-        ]
-    )
-
-
 @pytest.mark.parametrize("which", ["check", "level"])
 def test_same_forces_same_derivatives_as_rigid_body(exact, data, which):
-    rb = rigid_body_model(attitude="321", gravity="uniform", units="US", rotors=True)
     if which == "check":
         x, u, p, _ = _check_point(data)
     else:
         x = exact.vector("states", {**_level_state(0.08), "phi": 0.3, "P": 0.1, "Q": -0.05, "R": 0.02})
         u, p = {"throttle": 0.6, "elevator": -0.03, "aileron": 0.01, "rudder": 0.02}, {}
-    st_ = exact.named("states", x)
-    xdot = exact.named("states", exact.state_derivative(x, u, p=p))
-    aux = exact.named("auxiliaries", exact.auxiliary(x, u, p=p))
-    par = dict(zip(exact.parameters.names, exact.parameters.defaults, strict=True))
-    VT, a, bt = st_["VT"], st_["alpha"], st_["beta"]
-    v_b = np.asarray(aw.body_velocity(VT, a, bt))
-    C = np.asarray(rotations.dcm_from_euler("321", [st_["psi"], st_["theta"], st_["phi"]]))
-    v_r = C.T @ v_b
-    omega = np.array([st_["P"], st_["Q"], st_["R"]])
-    x_rb = {
-        "x": st_["north"],
-        "y": st_["east"],
-        "z": -st_["altitude"],
-        "vx": v_r[0],
-        "vy": v_r[1],
-        "vz": v_r[2],
-        "P": omega[0],
-        "Q": omega[1],
-        "R": omega[2],
-        "psi": st_["psi"],
-        "theta": st_["theta"],
-        "phi": st_["phi"],
-    }
-    u_rb = {
-        "Fx_c": aux["X"],
-        "Fy_c": aux["Y"],
-        "Fz_c": aux["Z"],
-        "L_c": aux["L"],
-        "M_c": aux["M"],
-        "N_c": aux["N"],
-    }
-    p_rb = {
-        "m": par["mass"],
-        "Jxx": par["Jxx"],
-        "Jyy": par["Jyy"],
-        "Jzz": par["Jzz"],
-        "Jxz": -par["Jxz"],
-        "HRx": par["h_engine"],
-        "gz": par["g"],
-    }
-    d = rb.named("states", rb.state_derivative(x_rb, u_rb, p=p_rb))
-    for n in ("P", "Q", "R", "psi", "theta", "phi"):
-        assert xdot[n] == pytest.approx(d[n], rel=1e-10, abs=1e-12), n
-    assert xdot["north"] == pytest.approx(d["x"], rel=1e-12)
-    assert xdot["east"] == pytest.approx(d["y"], rel=1e-12)
-    assert xdot["altitude"] == pytest.approx(-d["z"], rel=1e-12)
-    vdot_b_f16 = _stevens_vb_jacobian(VT, a, bt) @ np.array([xdot["VT"], xdot["alpha"], xdot["beta"]])
-    vdot_r = np.array([d["vx"], d["vy"], d["vz"]])
-    vdot_b_rb = C @ vdot_r - np.cross(omega, v_b)
-    np.testing.assert_allclose(vdot_b_f16, vdot_b_rb, rtol=1e-10, atol=1e-10)
+    assert_matches_rigid_body(exact, x, u, p, ("Jxx", "Jyy", "Jzz", "Jxz"), rotor="h_engine")
 
 
 # --------------------------------------------------------------------- aircraft_wind building blocks
@@ -394,7 +333,7 @@ def test_wind_angle_rates_match_differentiation_numpy_and_casadi():
     y0 = np.array([400.0, 0.2, -0.1])
     ydot = rng.normal(size=3)
     v_b = np.asarray(aw.body_velocity(*y0))
-    vdot_b = _stevens_vb_jacobian(*y0) @ ydot  # chain rule, an independent forward map
+    vdot_b = stevens_vb_jacobian(*y0) @ ydot  # chain rule, an independent forward map
     np.testing.assert_allclose(aw.wind_angle_rates(v_b, vdot_b), ydot, rtol=1e-12)
     vs, vds = ca.SX.sym("v", 3), ca.SX.sym("vd", 3)
     fn = ca.Function("w", [vs, vds], [aw.wind_angle_rates(vs, vds)])

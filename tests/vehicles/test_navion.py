@@ -8,17 +8,15 @@ alpha-dot entry of E; the generic 6-DOF model fed the same forces; finite differ
 from __future__ import annotations
 
 import json
-import math
 import sys
 
 import casadi as ca
 import numpy as np
 import pytest
+from rigid_body_crosscheck import assert_matches_rigid_body
 
-from flightsym import rotations
 from flightsym.aero import AeroVariables
 from flightsym.assemble import aircraft_wind as aw
-from flightsym.assemble.rigid_body import rigid_body_model
 from flightsym.errors import SpecificationError
 from flightsym.library import load_model, models_directory
 
@@ -200,7 +198,6 @@ def test_tabulated_condition_is_level_trim(model, data):
 
 def test_same_forces_same_derivatives_as_rigid_body(model):
     # Explicit derivative of the Navion vs the generic 6-DOF fed its forces (alpha-dot already resolved).
-    rb = rigid_body_model(attitude="321", gravity="uniform", units="US")
     x, u = _ref(
         model,
         alpha=0.07,
@@ -214,59 +211,7 @@ def test_same_forces_same_derivatives_as_rigid_body(model):
         aileron=0.02,
         rudder=0.01,
     )
-    xd = model.named("states", model.state_derivative(x, u))
-    aux = model.named("auxiliaries", model.auxiliary(x, u))
-    par = dict(zip(model.parameters.names, model.parameters.defaults, strict=True))
-    v_b = np.asarray(aw.body_velocity(x["VT"], x["alpha"], x["beta"]))
-    C = np.asarray(rotations.dcm_from_euler("321", [x["psi"], x["theta"], x["phi"]]))
-    v_r = C.T @ v_b
-    omega = np.array([x["P"], x["Q"], x["R"]])
-    x_rb = {
-        "x": 0.0,
-        "y": 0.0,
-        "z": 0.0,
-        "vx": v_r[0],
-        "vy": v_r[1],
-        "vz": v_r[2],
-        "P": x["P"],
-        "Q": x["Q"],
-        "R": x["R"],
-        "psi": x["psi"],
-        "theta": x["theta"],
-        "phi": x["phi"],
-    }
-    u_rb = {
-        "Fx_c": aux["X"],
-        "Fy_c": aux["Y"],
-        "Fz_c": aux["Z"],
-        "L_c": aux["L"],
-        "M_c": aux["M"],
-        "N_c": aux["N"],
-    }
-    p_rb = {
-        "m": par["mass"],
-        "Jxx": par["Ixx"],
-        "Jyy": par["Iyy"],
-        "Jzz": par["Izz"],
-        "Jxz": -par["Ixz"],
-        "gz": par["g"],
-    }
-    d = rb.named("states", rb.state_derivative(x_rb, u_rb, p=p_rb))
-    for n in ("P", "Q", "R", "psi", "theta", "phi"):
-        assert xd[n] == pytest.approx(d[n], rel=1e-10, abs=1e-13), n
-    # body-velocity rate from (VT, alpha, beta) rates
-    VT, a, bt = x["VT"], x["alpha"], x["beta"]
-    Jv = np.array(
-        [
-            [math.cos(a) * math.cos(bt), -VT * math.sin(a) * math.cos(bt), -VT * math.cos(a) * math.sin(bt)],
-            [math.sin(bt), 0.0, VT * math.cos(bt)],
-            [math.sin(a) * math.cos(bt), VT * math.cos(a) * math.cos(bt), -VT * math.sin(a) * math.sin(bt)],
-        ]
-    )
-    vdot_b = Jv @ np.array([xd["VT"], xd["alpha"], xd["beta"]])
-    np.testing.assert_allclose(
-        vdot_b, C @ np.array([d["vx"], d["vy"], d["vz"]]) - np.cross(omega, v_b), rtol=1e-10, atol=1e-10
-    )
+    assert_matches_rigid_body(model, x, u, None, ("Ixx", "Iyy", "Izz", "Ixz"), rate_abs=1e-13)
 
 
 def test_alphadot_hat_auxiliary_consistent(model):
