@@ -44,6 +44,7 @@ from flightsym.linearize._quaternion import (
 from flightsym.model import FrozenMapping, Model
 from flightsym.operating_point import EQUILIBRIUM_TOL, OperatingPoint, ignorable_states, point_names
 from flightsym.trim.result import TrimResult
+from flightsym.vectorized import NotVectorizable, VectorizedFunction
 
 __all__ = [
     "LinearModel",
@@ -60,6 +61,11 @@ SINGULAR_E_RTOL = 1e-12
 
 #: Points per mapped call of :meth:`Linearizer.batch` (a power of two; see :meth:`Linearizer._run_batch`).
 BATCH_CHUNK = 4096
+
+#: Batches of at least this many points on an interpreted (not JIT-compiled) linearizer are evaluated by
+#: :class:`flightsym.vectorized.VectorizedFunction` (numpy over all points at once: its fixed cost of
+#: ~2.5 ms per block is repaid from about 300 points on the F-16); smaller ones by CasADi maps.
+VECTORIZE_MIN = 512
 
 
 def _threads() -> int:
@@ -643,6 +649,10 @@ class Linearizer:
         self._units = FrozenMapping(model.units())
         self._maps: dict[int, ca.Function] = {}  # mapped(n): the last few sizes asked for
         self._chunk_maps: dict[int, ca.Function] = {}  # batch(): maps over powers of two up to BATCH_CHUNK
+        # batch() of VECTORIZE_MIN points or more: the packed function's instructions over numpy arrays
+        # (decoded on first use; None once found not vectorizable -- then maps are used)
+        self._vectorized: VectorizedFunction | None = None
+        self._vectorize = not self.jit
         # Quaternion bookkeeping
         self._q_idx = [model.states.indices(q) for q in model.quaternions] if self.reduce_quaternions else []
         self.states = self._reduced_names()
@@ -906,13 +916,35 @@ class Linearizer:
             self._chunk_maps = {**self._chunk_maps, n: fun}  # at most log2(BATCH_CHUNK) + 1 entries
         return fun
 
+    def _vectorizer(self) -> VectorizedFunction | None:
+        """The packed function as a :class:`VectorizedFunction` (built once), or None when it is not
+        vectorizable (an instruction numpy does not run; then :meth:`_run_batch` uses maps)."""
+        vec = self._vectorized
+        if vec is None and self._vectorize:
+            with self._lock:
+                vec = self._vectorized
+                if vec is None and self._vectorize:
+                    try:
+                        vec = self._vectorized = VectorizedFunction(self.function)
+                    except NotVectorizable:
+                        self._vectorize = False
+        return vec
+
     def _run_batch(self, args: list[np.ndarray], N: int) -> np.ndarray:
         """``(N, size)`` packed rows at ``N`` points given C-contiguous ``(N, k)`` argument arrays.
 
-        The points go through maps over ``BATCH_CHUNK`` points, then powers of two for the rest (the binary
-        digits of the remainder): every point is one evaluation of the same function, bit for bit what a
-        single map over all ``N`` gives, without building a map per batch size.
+        From :data:`VECTORIZE_MIN` points on (interpreted linearizers), the packed function's instructions
+        run as numpy operations over all points (:class:`~flightsym.vectorized.VectorizedFunction`: the
+        virtual machine's arithmetic in its order, bitwise equal for ``+ - * /``, ``sqrt`` and the other
+        correctly rounded operations; the rows are a transposed view).  Otherwise the points go through
+        maps over ``BATCH_CHUNK`` points, then powers of two for the rest (the binary digits of the
+        remainder): every point is one evaluation of the same function, bit for bit what a single map
+        over all ``N`` gives, without building a map per batch size.
         """
+        if N >= VECTORIZE_MIN:
+            vec = self._vectorizer()
+            if vec is not None:
+                return vec(*args)[0].T
         res = np.empty((N, self._size))
         start = 0
         while start < N:
