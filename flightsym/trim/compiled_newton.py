@@ -48,6 +48,10 @@ CONVERGED = 1
 
 #: CasADi linear solver of the Newton steps ("qr": dense QR, supports code generation for ``jit=True``).
 LINSOL = "qr"
+#: Options of the loop's helper Functions: substituted where they are called (same graph, same
+#: arithmetic), so that only the short-circuit branches (Switch) remain as calls -- each call level
+#: costs the virtual machine ~0.3 µs.
+_INLINE = {"always_inline": True}
 _LENGTHS = tuple(0.5**i for i in range(6))  # 1, 1/2, ..., 1/32: the Python loop's ``while a > 0.03``
 
 
@@ -69,7 +73,7 @@ def _pick(name: str, values: list, build) -> ca.MX:
     """
     syms = [ca.MX.sym(f"{name}_{i}", v.sparsity()) for i, v in enumerate(values)]
     cond, if_true, if_false = build(*syms)
-    return ca.Function(name, syms, [ca.if_else(cond, if_true, if_false, True)])(*values)
+    return ca.Function(name, syms, [ca.if_else(cond, if_true, if_false, True)], _INLINE)(*values)
 
 
 def newton_function(
@@ -137,7 +141,7 @@ def newton_function(
             return ok_, ca.vertcat(wa_, ga_, 1, has, Ja_), refused
 
         chosen = _pick(f"trim_ls{i}_pick", [w_a, g_a, J_a, ok, *ls_args], branches)
-        nxt = ca.Function(f"trim_ls{i}", ls_args, [chosen])
+        nxt = ca.Function(f"trim_ls{i}", ls_args, [chosen], _INLINE)
     line_search = nxt
     assert line_search is not None
 
@@ -175,6 +179,7 @@ def newton_function(
                 lambda wp, gp, b, w_, g_: (b, ca.vertcat(wp, gp), ca.vertcat(w_, g_)),
             )
         ],
+        _INLINE,
     )
 
     # a damped step with frozen variables at outward-pointing bounds
@@ -211,6 +216,7 @@ def newton_function(
         "trim_after_step",
         [wa, ga_sym, hasJ_sym, Ja_sym, w, g, J, k, stall, es, s, c, tol],
         [ca.vertcat(wa, g2, ca.vec(J2), k + 1, status2, stall2)],
+        _INLINE,
     )
 
     def step_branches(fd, af, w_, g_, J_, k_, st_, es_, s_, c_, lbw_, ubw_, tol_):
@@ -221,7 +227,10 @@ def newton_function(
         return take, stepped, ca.vertcat(w_, g_, J_, k_ + 1, 3, st_)
 
     step_fn = ca.Function(
-        "trim_step", step_args, [_pick("trim_step_pick", [found, all_frozen, *step_args], step_branches)]
+        "trim_step",
+        step_args,
+        [_pick("trim_step_pick", [found, all_frozen, *step_args], step_branches)],
+        _INLINE,
     )
 
     polished = polish(w, g, J, es, s, c, lbw, ubw)
@@ -243,7 +252,7 @@ def newton_function(
     )
     state_syms = [w, g, J, k, status, stall]
     params = [es, s, c, lbw, ubw, tol, kmax]
-    running = ca.Function("trim_running", state_syms + params, [running_out])
+    running = ca.Function("trim_running", state_syms + params, [running_out], _INLINE)
     # the loop body on packed vectors: ``fold`` carries one state vector and holds the parameters
     st = sym("state", n + m + m * n + 3)
     pr = sym("params", m + n + nc + n + n + 2)
