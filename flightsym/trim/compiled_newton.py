@@ -83,8 +83,13 @@ def newton_function(
     jit: bool = False,
     residual_from_jacobian: bool = False,
     gJ: ca.Function | None = None,
+    point: bool = False,
 ) -> ca.Function:
     """``(z0, c, s, lb, ub, tol, max_iter) -> (z, iterations, status, g, J)`` for a square ``problem``.
+
+    With ``point=True`` the outputs go on with ``x, u, p, xdot, y``: the problem's point function
+    (:meth:`~flightsym.trim.problem.TrimProblem.point_values`) at the returned ``z``, evaluated in the same
+    call (the same function at the same numbers: bitwise what a separate call returns).
 
     ``jit=True`` compiles it to machine code (see :func:`~flightsym.compiled.casadi_function`).  With
     ``residual_from_jacobian=True`` every residual is taken from the residual-and-Jacobian function (the
@@ -284,12 +289,17 @@ def newton_function(
     gf_ = final[n : n + m]
     Jf = ca.reshape(final[n + m : n + m + m * n], m, n)
     kf, sf = final[n + m + m * n], final[n + m + m * n + 1]
+    zf = wf * ss
+    outputs, names = [zf, kf, sf, gf_, Jf], ["z", "iterations", "status", "g", "J"]
+    if point:
+        outputs += problem.point_function(zf, cc)
+        names += ["x", "u", "p", "xdot", "y"]
     return casadi_function(
         "trim_newton",
         [z0, cc, ss, lb, ub, tl, km],
-        [wf * ss, kf, sf, gf_, Jf],
+        outputs,
         ["z0", "c", "s", "lb", "ub", "tol", "max_iter"],
-        ["z", "iterations", "status", "g", "J"],
+        names,
         jit=jit,
     )
 

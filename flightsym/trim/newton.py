@@ -39,6 +39,8 @@ class NewtonOutcome:
     converged: bool
     g: np.ndarray
     J: np.ndarray
+    #: ``[x, u, p, xdot, y]`` at ``z`` (:meth:`TrimProblem.point_values`) when the solve returned them
+    point: tuple[np.ndarray, ...] | None = None
 
 
 @functools.lru_cache(maxsize=64)
@@ -182,12 +184,12 @@ def solve_newton(
             if loop is None:
                 continue
             try:
-                z, k, status, g, J = loop(z0, c, s, problem.lb, problem.ub, tol, max_iter)
+                z, k, status, g, J, *point = loop(z0, c, s, problem.lb, problem.ub, tol, max_iter)
             except EvaluationFailed:  # e.g. the QR solve of a singular step: the Python loop decides
                 break
             code, done = int(status[0]), int(k[0])
             if code == 1:
-                return NewtonOutcome(z, done, True, g, J)
+                return NewtonOutcome(z, done, True, g, J, tuple(point) if point else None)
             if code != 0 or done < length:  # stopped, or max_iter reached: a longer loop ends the same way
                 break
     return newton(problem, z0, c, s, tol, max_iter)

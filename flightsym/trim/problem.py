@@ -19,6 +19,7 @@ of them changes it.
 from __future__ import annotations
 
 import threading
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -166,7 +167,8 @@ class TrimProblem:
         self._bineq = BufferedFunction(self.ineq_function)
         # evaluated once per trim: never worth its compile time
         # (and not merged: the point must equal OperatingPoint.from_model's evaluation of f and h exactly)
-        self._bpoint = BufferedFunction(casadi_function("trim_point", [z, c], [x, u, p, fx, hfull]))
+        self.point_function = casadi_function("trim_point", [z, c], [x, u, p, fx, hfull])
+        self._bpoint = BufferedFunction(self.point_function)
         self._nlp_lock = threading.Lock()
         self._newton_lock = threading.Lock()
         self._compiled_newton: BufferedFunction | None = None
@@ -250,7 +252,9 @@ class TrimProblem:
 
             self._newton_function = newton_function(self, residual_from_jacobian=True, gJ=compiled_gJ)
             self._compiled_newton = BufferedFunction(self._newton_function)
-            short = newton_function(self, SHORT_ITERATIONS, residual_from_jacobian=True, gJ=compiled_gJ)
+            short = newton_function(
+                self, SHORT_ITERATIONS, residual_from_jacobian=True, gJ=compiled_gJ, point=True
+            )
             self._compiled_newton_short = BufferedFunction(short)
 
     # -- structure ----------------------------------------------------------------------------------
@@ -362,7 +366,10 @@ class TrimProblem:
 
                 if self._newton_function is None:
                     self._newton_function = newton_function(self)
-                self._compiled_newton_short = BufferedFunction(newton_function(self, SHORT_ITERATIONS))
+                # the short loop (what a warm trim runs) also returns the point values at its end
+                self._compiled_newton_short = BufferedFunction(
+                    newton_function(self, SHORT_ITERATIONS, point=True)
+                )
                 self._compiled_newton = BufferedFunction(self._newton_function)
             return self._compiled_newton
 
@@ -409,16 +416,20 @@ class TrimProblem:
 
         return solve_ipopt(self, self.spec, z0, c, self.scale_of(self.spec), max_iter, use_objective)
 
-    def operating_point(self, z: np.ndarray, c: np.ndarray, spec: TrimSpec) -> OperatingPoint:
+    def operating_point(
+        self, z: np.ndarray, c: np.ndarray, spec: TrimSpec, values: Sequence[np.ndarray] | None = None
+    ) -> OperatingPoint:
         """The :class:`OperatingPoint` at free variables ``z`` with values ``c`` (of ``spec``).
 
-        States, inputs, parameters, state derivatives and outputs come from one compiled evaluation; a
-        non-finite ``z`` goes through :meth:`OperatingPoint.from_model`, which reports it by name.
+        States, inputs, parameters, state derivatives and outputs come from one compiled evaluation
+        (``values``: that evaluation's ``[x, u, p, xdot, y]`` at this ``z`` and ``c`` when the caller has
+        it, as the compiled Newton loop returns it); a non-finite ``z`` goes through
+        :meth:`OperatingPoint.from_model`, which reports it by name.
         """
         if not np.isfinite(z).all():
             xs, us, ps = self.named_values(spec, z)
             return OperatingPoint.from_model(self.model, xs, us, None, ps)
-        x, u, p, xdot, y = self._bpoint(z, c)
+        x, u, p, xdot, y = self._bpoint(z, c) if values is None else values
         return OperatingPoint._trusted(
             self.model.name, x, u, self._nu0, p, 0.0, xdot, y, self._point_names, self._units
         )

@@ -76,6 +76,7 @@ class _Attempt:
     solver_ok: bool = True
     g_J: tuple[np.ndarray, np.ndarray] | None = None  # (g, a Jacobian near z) when the solver has them
     least_squares: np.ndarray | None = None  # Newton's (bounded least-squares) end point
+    point: tuple[np.ndarray, ...] | None = None  # the point values at z, when the solver returned them
     notes: tuple[str, ...] = field(default=())
 
 
@@ -88,6 +89,7 @@ def _newton_path(problem, c, z0, s, opt: SolveOptions) -> _Attempt:
         "newton",
         g_J=(out.g, out.J) if out.converged else None,
         least_squares=out.z,
+        point=out.point,
     )
 
 
@@ -241,7 +243,7 @@ def _result(
     else:
         diag = problem.structure().updated(condition_number=condition_number(J), **post)
 
-    op = problem.operating_point(z, c, spec)
+    op = problem.operating_point(z, c, spec, attempt.point if z is attempt.z else None)
     # largest |residual|; inf when any residual is NaN or infinite (as max |g| over a non-finite g was)
     max_res = max(map(abs, g_list), default=0.0) if finite_g else math.inf
     message = "converged" if success else failure_message(problem, spec, diag, max_res, solver_notes)

@@ -104,3 +104,27 @@ def test_short_compiled_loop_agrees_exactly_with_the_full_loop(f16, monkeypatch)
     assert out.converged and int(k[0]) > 1 and out.iterations == int(k[0])
     np.testing.assert_array_equal(out.z, z)
     np.testing.assert_array_equal(out.J, J)
+
+
+def test_short_loop_point_values_are_bitwise_the_separate_evaluation(f16):
+    """The short compiled loop returns x, u, p, dζ/dt and y at its end point in the same call; they must
+    be exactly what TrimProblem.point_values gives there, and the trim's operating point is built from
+    them only when the result's z is the loop's."""
+    from flightsym.trim.newton import solve_newton
+    from flightsym.trim.problem import TrimProblem
+
+    first = trim(f16, "level", speed=502.0, parameters={"xcg": 0.35})
+    spec = level(f16, speed=510.0).with_parameters(xcg=0.35)
+    problem = TrimProblem(f16, spec)
+    _, c, _, s = problem._prepared(spec)
+    z0 = problem.guess(spec, first)
+    assert solve_newton(problem, z0, c, s, 1e-8, 100).point is None  # first solve: the Python loop
+    out = solve_newton(problem, z0, c, s, 1e-8, 100)  # second: the compiled loops are built
+    assert out.converged and out.point is not None
+    for got, want in zip(out.point, problem.point_values(out.z, c), strict=True):
+        np.testing.assert_array_equal(got, want)
+    res = trim(f16, "level", speed=510.0, parameters={"xcg": 0.35}, guess=first, problem=problem)
+    op = res.operating_point
+    x, u, p, xdot, y = problem.point_values(np.array(list(res.free.values())), c)
+    for got, want in ((op.x, x), (op.u, u), (op.p, p), (op.xdot, xdot), (op.y, y)):
+        np.testing.assert_array_equal(got, want)
