@@ -239,20 +239,19 @@ def newton_function(
     )
 
     polished = polish(w, g, J, es, s, c, lbw, ubw)
-    running_out = ca.if_else(
-        ca.logic_not(finite_J),
-        ca.vertcat(w, g, J, k, ca.if_else(converged_here, 1, 2), stall),
-        ca.if_else(
-            converged_here,
+    # one switch over the four cases (the Python loop's order of tests: a non-finite Jacobian, converged,
+    # a non-finite residual, else a step), each case evaluated only when taken
+    case = ca.if_else(
+        ca.logic_not(finite_J), 0, ca.if_else(converged_here, 1, ca.if_else(ca.logic_not(finite_g), 2, 3))
+    )
+    running_out = ca.conditional(
+        case,
+        [
+            ca.vertcat(w, g, J, k, ca.if_else(converged_here, 1, 2), stall),
             ca.vertcat(polished, J, k, 1, stall),
-            ca.if_else(
-                ca.logic_not(finite_g),
-                ca.vertcat(w, g, J, k, 2, stall),
-                step_fn(w, g, J, k, stall, es, s, c, lbw, ubw, tol),
-                True,
-            ),
-            True,
-        ),
+            ca.vertcat(w, g, J, k, 2, stall),
+        ],
+        step_fn(w, g, J, k, stall, es, s, c, lbw, ubw, tol),
         True,
     )
     state_syms = [w, g, J, k, status, stall]
