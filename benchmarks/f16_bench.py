@@ -204,7 +204,9 @@ def run(quick: bool = False) -> list[dict[str, Any]]:
             "python-control linearize loop",
             pcl,
             lfloor,
-            f"target <= 5 us/point; peak Python memory of the batch {peak_mb:.0f} MB (target < 200 MB)",
+            f"target <= 5 us/point; peak Python memory of the batch {peak_mb:.0f} MB (target < 200 MB); "
+            "evaluated as numpy operations over the packed function's instructions (flightsym.vectorized); "
+            "floor: one point through CasADi's virtual machine",
         )
     )
     if not quick:

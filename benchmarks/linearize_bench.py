@@ -185,7 +185,13 @@ def run(quick: bool = True) -> list[dict[str, Any]]:
                 "python-control linearize (loop)",
                 pc_batch,
                 bfloor,
-                f"Linearizer.batch: raw (N, ...) arrays; CasADi map over {threads} threads; {_python(fb, bfloor)}",
+                (
+                    f"Linearizer.batch: raw (N, ...) arrays; CasADi map over {threads} threads; {_python(fb, bfloor)}"
+                    if lin.jit
+                    else "Linearizer.batch: raw (N, ...) arrays, the packed function's instructions run as numpy "
+                    f"operations over all points (flightsym.vectorized); floor: the same function as one CasADi "
+                    f"map over {threads} threads, {bfloor / fb:.1f}x the batch's time"
+                ),
             ),
             _row(
                 f"  linearize_many, N = {N}{tag} (LinearModels)",
