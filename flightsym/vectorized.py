@@ -52,7 +52,7 @@ def _sign(x: np.ndarray, out: np.ndarray) -> None:
 
 
 def _fmin(x: np.ndarray, y: np.ndarray, out: np.ndarray) -> None:
-    # the C library's fmin: x on ties (signed zeros: fmin(-0, 0) is -0, fmin(0, -0) is 0), NaN ignored
+    # as the virtual machine computes it: x on ties (fmin(-0, 0) is -0, fmin(0, -0) is 0), a NaN ignored
     np.copyto(out, np.where((x <= y) | np.isnan(y), x, y))
 
 

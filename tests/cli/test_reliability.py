@@ -13,6 +13,7 @@ Oracles: the exit status and the captured streams (``json.loads`` of the whole o
 file system (listings, ``os.stat`` modes), and the process table (``/proc``) for the sweep workers.
 """
 
+import gc
 import json
 import multiprocessing
 import os
@@ -306,12 +307,18 @@ def test_6_sigint_during_a_parallel_sweep(tmp_path):
 
 def test_6_sigint_during_a_serial_sweep_in_process(tmp_path, capsys):
     out = tmp_path / "env.json"
+    # Python code that runs inside the garbage collector (hypothesis registers a gc callback once its
+    # tests have run) swallows a KeyboardInterrupt that lands there ("Exception ignored in ...
+    # gc_callback"): without callbacks the interrupt always reaches the sweep
+    callbacks = gc.callbacks[:]
+    gc.callbacks.clear()
     timer = threading.Timer(2.0, os.kill, (os.getpid(), signal.SIGINT))
     timer.start()
     try:
         code, stdout, stderr = run(capsys, *LONG_SWEEP, "--output", out, "--json")
     finally:
         timer.cancel()
+        gc.callbacks[:] = callbacks
     assert code == 130
     assert _strict(stdout)["error"]["type"] == "KeyboardInterrupt"
     assert stderr.endswith("flightsym sweep: interrupted\n") and "Traceback" not in stderr
