@@ -56,9 +56,11 @@ class BufferedFunction:
     """Repeated numeric calls of a CasADi Function with dense outputs, through its memory buffers.
 
     ``Function.buffer()`` evaluates on preallocated numpy memory, avoiding the ~50-90 µs per call that the
-    generic Python call spends converting arguments.  Matrix outputs come back as ``(rows, cols)`` arrays
-    (copies, so the buffer may be reused).  Thread-safe: each thread gets its own buffers (created on its
-    first call), so one compiled Function serves any number of threads without a lock.
+    generic Python call spends converting arguments.  The outputs of one call are views of one fresh array
+    (one copy per call, so the buffer may be reused); matrix outputs come back as ``(rows, cols)`` arrays
+    (Fortran-ordered views of CasADi's column-major storage).  Thread-safe: each thread gets its own
+    buffers (created on its first call), so one compiled Function serves any number of threads without a
+    lock.
     """
 
     def __init__(self, fun: ca.Function):
@@ -66,15 +68,22 @@ class BufferedFunction:
             if not fun.sparsity_out(i).is_dense():
                 raise ValueError(f"output {i} of {fun.name()} must be dense (densify it)")
         self.function = fun
-        self._shape = [(fun.size1_out(i), fun.size2_out(i)) for i in range(fun.n_out())]
+        slices, start = [], 0
+        for i in range(fun.n_out()):
+            size = fun.nnz_out(i)
+            slices.append((start, start + size, fun.size1_out(i), fun.size2_out(i)))
+            start += size
+        self._slices = tuple(slices)
+        self._n_res = start
         self._local = threading.local()
 
-    def _memory(self) -> tuple[list[np.ndarray], list[np.ndarray], Any, Any]:
+    def _memory(self) -> tuple[list[np.ndarray], np.ndarray, Any, Any]:
         fun = self.function
         args = [np.zeros(fun.nnz_in(i)) for i in range(fun.n_in())]
-        res = [np.zeros(fun.nnz_out(i)) for i in range(fun.n_out())]
+        flat = np.zeros(self._n_res)
+        res = [flat[a:b] for a, b, _, _ in self._slices]
         buf, trigger = bind_buffers(fun, args, res)
-        mem = (args, res, buf, trigger)  # the buffer keeps raw pointers: keep the arrays alive with it
+        mem = (args, flat, buf, trigger)  # the buffer keeps raw pointers: keep the arrays alive with it
         self._local.mem = mem
         return mem
 
@@ -82,17 +91,15 @@ class BufferedFunction:
         """Evaluate; raises :class:`EvaluationFailed` when CasADi reports a failed evaluation (the buffer
         call does not raise by itself, and its outputs are then meaningless)."""
         mem = getattr(self._local, "mem", None) or self._memory()
-        bufs, res, buffer, trigger = mem
+        bufs, flat, buffer, trigger = mem
         for buf, a in zip(bufs, args, strict=True):
             buf[:] = a
         trigger()
         if buffer.ret():
             raise EvaluationFailed(f"CasADi evaluation of {self.function.name()!r} failed")
+        out = flat.copy()
         # CasADi storage is column-major: an (n1, n2) matrix is the C-ordered (n2, n1) array transposed
-        return [
-            r.copy() if n2 == 1 else r.reshape(n2, n1).T.copy()
-            for r, (n1, n2) in zip(res, self._shape, strict=True)
-        ]
+        return [out[a:b] if n2 == 1 else out[a:b].reshape(n2, n1).T for a, b, n1, n2 in self._slices]
 
     def __getstate__(self) -> dict[str, Any]:
         return {"fun": self.function}

@@ -109,6 +109,14 @@ class FrozenMapping(Mapping):
     def __init__(self, data: Mapping[str, Any] | None = None):
         self._data = dict(data or {})
 
+    @classmethod
+    def _wrap(cls, data: dict[str, Any]) -> FrozenMapping:
+        """A read-only view that takes over the caller's fresh ``data`` (no copy: the caller must not keep
+        a reference it modifies)."""
+        new = object.__new__(cls)
+        new._data = data
+        return new
+
     def __getitem__(self, key: str) -> Any:
         return self._data[key]
 

@@ -129,17 +129,27 @@ class Diagnostics:
             object.__setattr__(new, name, FrozenMapping(value) if name in _MAPPINGS else value)
         return new
 
-    def with_deferred_condition(self, compute: Callable[[], float], **changes: Any) -> Diagnostics:
-        """A copy with ``changes`` whose :attr:`condition_number` is ``compute()``, evaluated when first read.
+    def with_deferred(
+        self, compute: Callable[[], Mapping[str, Any]], deferred: tuple[str, ...], **changes: Any
+    ) -> Diagnostics:
+        """A copy with ``changes`` whose fields ``deferred`` are ``compute()[name]``, evaluated on first read.
 
-        A converged trim does not pay for the singular values of its Jacobian unless somebody asks; the
-        number read is the one the eager path stores.
+        A converged trim does not pay for what nobody reads (the singular values of its Jacobian, the
+        bound and tolerance bookkeeping): the first read of any deferred field calls ``compute()`` once
+        and keeps its values, which are the ones the eager path stores.  The copy reads, compares, prints,
+        pickles and copies like the eager object.
         """
-        base = self.updated(**changes)
-        new = object.__new__(_DeferredConditionDiagnostics)
-        new.__dict__.update(base.__dict__)
-        new.__dict__.pop("condition_number", None)
-        new.__dict__["_condition_source"] = compute
+        unknown = (set(changes) | set(deferred)) - _FIELDS
+        if unknown:
+            raise TypeError(f"Diagnostics has no field(s) {sorted(unknown)}")
+        new = object.__new__(_DeferredDiagnostics)
+        d = new.__dict__
+        d.update(self.__dict__)
+        for name, value in changes.items():
+            d[name] = FrozenMapping(value) if name in _MAPPINGS else value
+        for name in deferred:
+            d.pop(name, None)
+        d["_source"] = (compute, deferred)
         return new
 
     def counts(self) -> str:
@@ -212,34 +222,29 @@ class Diagnostics:
 _FIELDS = frozenset(f.name for f in fields(Diagnostics))
 
 
-class _DeferredConditionDiagnostics(Diagnostics):
-    """:class:`Diagnostics` whose condition number is computed on first access (see
-    :meth:`Diagnostics.with_deferred_condition`); equal to, and shown as, the eager object."""
+class _DeferredDiagnostics(Diagnostics):
+    """:class:`Diagnostics` some of whose fields are computed on first access (see
+    :meth:`Diagnostics.with_deferred`); equal to, and shown as, the eager object."""
 
-    @property
-    def condition_number(self) -> float:
+    def _materialize(self) -> None:
         d = self.__dict__
-        value = d.get("_condition_value")
-        if value is None:
-            source = d.get("_condition_source")
-            if source is None:  # another thread finished meanwhile (it stores the value first)
-                return d["_condition_value"]
-            value = float(source())  # concurrent first readers may both compute it: the same number
-            d["_condition_value"] = value
-            d.pop("_condition_source", None)
-        return value
-
-    @condition_number.setter
-    def condition_number(self, value: float) -> None:  # dataclass __init__ (``dataclasses.replace``)
-        self.__dict__["_condition_value"] = float(value)
-        self.__dict__.pop("_condition_source", None)
+        source = d.get("_source")
+        if source is None:  # another thread finished meanwhile (it stores the values first)
+            return
+        compute, deferred = source
+        values = compute()  # concurrent first readers may both compute them: the same values
+        missing = [name for name in deferred if name not in values]
+        if missing:
+            raise TypeError(f"deferred diagnostics: the computation returned no {missing}")
+        d.update(
+            {name: FrozenMapping(values[name]) if name in _MAPPINGS else values[name] for name in deferred}
+        )
+        d.pop("_source", None)
 
     def updated(self, **changes: Any) -> Diagnostics:
-        changes.setdefault("condition_number", self.condition_number)
+        self._materialize()
         plain = object.__new__(Diagnostics)
-        plain.__dict__.update(
-            {k: v for k, v in self.__dict__.items() if k not in ("_condition_value", "_condition_source")}
-        )
+        plain.__dict__.update({k: v for k, v in self.__dict__.items() if k != "_source"})
         return plain.updated(**changes)
 
     def __eq__(self, other: object) -> bool:
@@ -250,10 +255,30 @@ class _DeferredConditionDiagnostics(Diagnostics):
     __hash__ = Diagnostics.__hash__
 
     def __repr__(self) -> str:
-        return repr(self.updated())  # shown as the public class, with the number computed
+        return repr(self.updated())  # shown as the public class, with the values computed
 
     def __reduce_ex__(self, protocol: Any) -> Any:
         return _plain_diagnostics, (dict(self.updated().__dict__),)  # pickled as the plain, eager object
+
+
+def _deferred_field(name: str) -> property:
+    def get(self: _DeferredDiagnostics) -> Any:
+        d = self.__dict__
+        try:
+            return d[name]
+        except KeyError:
+            self._materialize()
+            return d[name]
+
+    def put(self: _DeferredDiagnostics, value: Any) -> None:  # dataclass __init__ (``dataclasses.replace``)
+        self.__dict__[name] = value
+
+    return property(get, put, doc=f"The ``{name}`` field (computed on first access when deferred).")
+
+
+for _name in sorted(_FIELDS):
+    setattr(_DeferredDiagnostics, _name, _deferred_field(_name))
+del _name
 
 
 def _plain_diagnostics(state: dict[str, Any]) -> Diagnostics:

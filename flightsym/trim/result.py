@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import Any
 
 import numpy as np
@@ -15,6 +15,9 @@ from flightsym.trim.diagnostics import Diagnostics
 from flightsym.trim.spec import TrimSpec
 
 __all__ = ["TrimResult"]
+
+#: Mapping-valued fields of :class:`TrimResult` (stored as read-only mappings).
+_MAPPINGS = ("arguments", "free", "residuals")
 
 
 @dataclass(frozen=True)
@@ -63,8 +66,25 @@ class TrimResult:
     message: str = ""
 
     def __post_init__(self) -> None:
-        for name in ("arguments", "free", "residuals"):
+        for name in _MAPPINGS:
             object.__setattr__(self, name, FrozenMapping(getattr(self, name)))
+
+    @classmethod
+    def _trusted(cls, **values: Any) -> TrimResult:
+        """Construct from the solver's own values, every field given by name (no defaults).
+
+        For the converged-trim path: ``arguments`` is the spec's read-only mapping and is shared, ``free``
+        and ``residuals`` are fresh dictionaries the result takes over (wrapped, not copied).
+        """
+        if values.keys() != _FIELD_NAMES:
+            raise TypeError(f"TrimResult._trusted needs exactly the fields {sorted(_FIELD_NAMES)}")
+        if not isinstance(values["arguments"], FrozenMapping):
+            values["arguments"] = FrozenMapping(values["arguments"])
+        for name in ("free", "residuals"):
+            values[name] = FrozenMapping._wrap(values[name])
+        obj = object.__new__(cls)
+        obj.__dict__.update(values)  # a frozen dataclass without slots: what its __init__ stores
+        return obj
 
     # -- the operating point ------------------------------------------------------------------------
     @property
@@ -155,3 +175,6 @@ class TrimResult:
             "message": self.message,
             "diagnostics": self.diagnostics.as_dict(),
         }
+
+
+_FIELD_NAMES = frozenset(f.name for f in fields(TrimResult))

@@ -182,8 +182,11 @@ def _result(
     g_list = g.tolist()  # the bookkeeping below works on a handful of numbers: Python floats are cheaper
     finite_g = all(map(math.isfinite, g_list))
     success = bool(attempt.converged and attempt.solver_ok and not violated and finite_g)
+    if success:
+        return _converged_result(problem, spec, c, s, attempt, tol, notes, t0, g_list, J)
+    # not converged: the failure path computes every diagnostic now
     nearest: dict[str, float] = {}
-    if not success and problem.unknowns and np.all(np.isfinite(z)) and not (attempt.converged and violated):
+    if problem.unknowns and np.all(np.isfinite(z)) and not (attempt.converged and violated):
         # report the nearest bounded least-squares point, whichever solver stopped
         zl = attempt.least_squares
         if zl is None:
@@ -195,37 +198,26 @@ def _result(
             g_list = g.tolist()
             finite_g = all(map(math.isfinite, g_list))
         nearest = dict(zip(problem.unknowns, map(float, z), strict=True))
-    non_finite: dict[str, str] = {}
-    where: dict[str, float] = {}
     solver_notes = list(attempt.notes)  # what the solvers said: ends a failure message
-    flat: tuple[str, ...] = ()
-    if not success:
-        violated = _violations(problem, spec, z, c, tol)
-        bounds = [f"{e} = {v:.6g} violates its bounds [{lo:.6g}, {hi:.6g}]" for e, v, lo, hi in violated]
-        notes.extend(bounds)
-        solver_notes.extend(bounds)
-        non_finite, where = non_finite_report(problem, spec, z, c, g, J)
-        if non_finite:
-            notes.append("the model evaluated to NaN or infinity: " + ", ".join(non_finite))
-        flat = flat_unknowns(problem, J)
-        if flat:
-            said = f"no equation responds to {', '.join(flat)} at the returned point (zero Jacobian column)"
-            notes.append(said)
-            solver_notes.append(said)
+    violated = _violations(problem, spec, z, c, tol)
+    bounds = [f"{e} = {v:.6g} violates its bounds [{lo:.6g}, {hi:.6g}]" for e, v, lo, hi in violated]
+    notes.extend(bounds)
+    solver_notes.extend(bounds)
+    non_finite, where = non_finite_report(problem, spec, z, c, g, J)
+    if non_finite:
+        notes.append("the model evaluated to NaN or infinity: " + ", ".join(non_finite))
+    flat = flat_unknowns(problem, J)
+    if flat:
+        said = f"no equation responds to {', '.join(flat)} at the returned point (zero Jacobian column)"
+        notes.append(said)
+        solver_notes.append(said)
 
     residuals = dict(zip(problem.equations, g_list, strict=True))
     z_list = z.tolist()
-    active = {}
-    bound_values = {}
-    bounds_of = zip(problem.unknowns, z_list, problem.lb_list, problem.ub_list, s.tolist(), strict=True)
-    for nm, zi, lo, hi, si in bounds_of:
-        span = 1e-9 * si
-        if zi <= lo + span:
-            active[nm], bound_values[nm] = "lower", lo
-        elif zi >= hi - span:
-            active[nm], bound_values[nm] = "upper", hi
+    active, bound_values = _active_bounds(problem, z_list, s)
     unsatisfied = tuple(e for e, v in residuals.items() if not abs(v) <= tol)
-    post = dict(
+    diag = problem.structure().updated(
+        condition_number=condition_number(J),
         residuals=residuals,
         active_bounds=active,
         bound_values=bound_values,
@@ -238,20 +230,16 @@ def _result(
         non_finite_point=where,
         flat_unknowns=flat,
     )
-    if success:  # the condition number (an SVD) only when somebody reads it
-        diag = problem.structure().with_deferred_condition(partial(condition_number, J), **post)
-    else:
-        diag = problem.structure().updated(condition_number=condition_number(J), **post)
 
     op = problem.operating_point(z, c, spec, attempt.point if z is attempt.z else None)
     # largest |residual|; inf when any residual is NaN or infinite (as max |g| over a non-finite g was)
     max_res = max(map(abs, g_list), default=0.0) if finite_g else math.inf
-    message = "converged" if success else failure_message(problem, spec, diag, max_res, solver_notes)
+    message = failure_message(problem, spec, diag, max_res, solver_notes)
     result = TrimResult(
         model_name=problem.model.name,
         condition=spec.condition,
         arguments=dict(spec.arguments),
-        success=success,
+        success=False,
         operating_point=op,
         free=dict(zip(problem.unknowns, z_list, strict=True)),
         residuals=residuals,
@@ -262,9 +250,89 @@ def _result(
         spec=spec,
         message=message,
     )
-    if not success and options.raise_on_failure:
+    if options.raise_on_failure:
         raise TrimError(message, result)
     return result
+
+
+#: Diagnostics fields of a converged trim computed only when read (:meth:`Diagnostics.with_deferred`).
+_CONVERGED_DEFERRED = ("active_bounds", "bound_values", "unsatisfied", "condition_number")
+
+
+def _converged_result(
+    problem: TrimProblem,
+    spec: TrimSpec,
+    c: np.ndarray,
+    s: np.ndarray,
+    attempt: _Attempt,
+    tol: float,
+    notes: list,
+    t0: float,
+    g_list: list[float],
+    J: np.ndarray,
+) -> TrimResult:
+    """The result of a converged solve (finite residuals within ``tol``, no violated output bound).
+
+    The same content as the failure path builds; the bound bookkeeping, the unsatisfied equations (none
+    beyond rounding at the tolerance) and the condition number (an SVD) are computed when first read.
+    """
+    z = attempt.z
+    residuals = dict(zip(problem.equations, g_list, strict=True))
+    z_list = z.tolist()
+    diag = problem.structure().with_deferred(
+        partial(_converged_fields, problem, z_list, s, J, residuals, tol),
+        _CONVERGED_DEFERRED,
+        residuals=residuals,
+        nearest={},
+        solver=attempt.solver,
+        tolerance=float(tol),
+        notes=tuple(notes),
+        non_finite={},
+        non_finite_point={},
+        flat_unknowns=(),
+    )
+    return TrimResult._trusted(
+        model_name=problem.model.name,
+        condition=spec.condition,
+        arguments=spec.arguments,
+        success=True,
+        operating_point=problem.operating_point(z, c, spec, attempt.point),
+        free=dict(zip(problem.unknowns, z_list, strict=True)),
+        residuals=residuals,
+        residual=max(map(abs, g_list), default=0.0),
+        iterations=int(attempt.iterations),
+        wall_time=time.perf_counter() - t0,
+        diagnostics=diag,
+        spec=spec,
+        message="converged",
+    )
+
+
+def _converged_fields(
+    problem: TrimProblem, z_list: list[float], s: np.ndarray, J: np.ndarray, residuals: dict, tol: float
+) -> dict[str, Any]:
+    """The deferred diagnostics of a converged trim (:data:`_CONVERGED_DEFERRED`)."""
+    active, bound_values = _active_bounds(problem, z_list, s)
+    return {
+        "active_bounds": active,
+        "bound_values": bound_values,
+        "unsatisfied": tuple(e for e, v in residuals.items() if not abs(v) <= tol),
+        "condition_number": condition_number(J),
+    }
+
+
+def _active_bounds(problem: TrimProblem, z_list: list[float], s: np.ndarray) -> tuple[dict, dict]:
+    """``({name: "lower" | "upper"}, {name: bound})`` of the free variables within ``1e-9 s`` of a bound."""
+    active: dict[str, str] = {}
+    bound_values: dict[str, float] = {}
+    bounds_of = zip(problem.unknowns, z_list, problem.lb_list, problem.ub_list, s.tolist(), strict=True)
+    for nm, zi, lo, hi, si in bounds_of:
+        span = 1e-9 * si
+        if zi <= lo + span:
+            active[nm], bound_values[nm] = "lower", lo
+        elif zi >= hi - span:
+            active[nm], bound_values[nm] = "upper", hi
+    return active, bound_values
 
 
 def _violations(problem: TrimProblem, spec: TrimSpec, z: np.ndarray, c: np.ndarray, tol: float) -> list:

@@ -373,40 +373,82 @@ def _fresh_trim(f16, f16_trim, **kw):
     return trim(f16, "level", speed=510.0, parameters={"xcg": 0.35}, guess=f16_trim, **kw)
 
 
-def test_converged_trim_defers_the_condition_number_with_unchanged_content(f16, f16_trim):
-    # Oracle: the eager diagnostics the solver built before (condition number of the same Jacobian by
-    # numpy's cond); the deferred object must read, compare, print, pickle and copy like it.
+def test_converged_trim_defers_its_bookkeeping_with_unchanged_content(f16, f16_trim):
+    # Oracle: diagnostics built eagerly from independent numbers -- numpy's cond of the same Jacobian, the
+    # bounds and residuals checked here -- the deferred object must read, compare, print, pickle and copy
+    # like it.
     import dataclasses
     import pickle
 
     from flightsym.trim.diagnostics import Diagnostics
     from flightsym.trim.problem import cached_problem
 
+    deferred = ("active_bounds", "bound_values", "unsatisfied", "condition_number")
     res = _fresh_trim(f16, f16_trim)
     d = res.diagnostics
-    assert "_condition_source" in vars(d)  # not computed by the solve itself
+    assert "_source" in vars(d) and not set(deferred) & set(vars(d))  # not computed by the solve itself
+    assert d.solver == "newton" and d.residuals == res.residuals  # eager fields: no computation
+    assert "_source" in vars(d)
     problem = cached_problem(f16, res.spec)
-    _, J = problem.residual_and_jacobian(np.array(list(res.free.values())), problem.values(res.spec))
-    names = [f.name for f in dataclasses.fields(Diagnostics) if f.name != "condition_number"]
+    z = np.array(list(res.free.values()))
+    _, J = problem.residual_and_jacobian(z, problem.values(res.spec))
+    s = problem.scale_of(res.spec)
+    lower = {
+        n: lo for n, v, lo, si in zip(problem.unknowns, z, problem.lb, s, strict=True) if v <= lo + 1e-9 * si
+    }
+    upper = {
+        n: hi for n, v, hi, si in zip(problem.unknowns, z, problem.ub, s, strict=True) if v >= hi - 1e-9 * si
+    }
+    names = [f.name for f in dataclasses.fields(Diagnostics) if f.name not in deferred]
     eager = problem.structure().updated(
-        condition_number=float(np.linalg.cond(J)), **{n: getattr(d, n) for n in names}
+        condition_number=float(np.linalg.cond(J)),
+        active_bounds={**dict.fromkeys(lower, "lower"), **dict.fromkeys(upper, "upper")},
+        bound_values={**lower, **upper},
+        unsatisfied=tuple(e for e, v in res.residuals.items() if abs(v) > 1e-8),
+        **{n: getattr(d, n) for n in names},
     )
     assert d.condition_number == pytest.approx(eager.condition_number, rel=1e-10)
-    assert "_condition_source" not in vars(d)  # computed once, then kept
+    assert "_source" not in vars(d) and set(deferred) <= set(vars(d))  # computed once, then kept
+    assert (d.active_bounds, d.bound_values, d.unsatisfied) == (
+        eager.active_bounds,
+        eager.bound_values,
+        eager.unsatisfied,
+    )
     same = dataclasses.replace(eager, condition_number=d.condition_number)
     assert d == same and same == d and d.as_dict() == same.as_dict() and repr(d) == repr(same)
     assert d.summary() == same.summary()
     back = pickle.loads(pickle.dumps(_fresh_trim(f16, f16_trim).diagnostics))
+    assert type(back) is Diagnostics
     assert back.as_dict()["condition_number"] == pytest.approx(eager.condition_number, rel=1e-10)
     from concurrent.futures import ThreadPoolExecutor
 
-    shared = _fresh_trim(f16, f16_trim).diagnostics  # first read from several threads at once
+    shared = _fresh_trim(f16, f16_trim).diagnostics  # first reads from several threads at once
     with ThreadPoolExecutor(8) as pool:
-        seen = set(pool.map(lambda _: shared.condition_number, range(64)))
-    assert seen == {shared.condition_number}
-    copied = dataclasses.replace(d, solver="other")
+        seen = set(pool.map(lambda i: (shared.condition_number, shared.unsatisfied)[i % 2], range(64)))
+    assert seen == {shared.condition_number, shared.unsatisfied}
+    copied = dataclasses.replace(_fresh_trim(f16, f16_trim).diagnostics, solver="other")
     assert copied.condition_number == d.condition_number and copied.solver == "other"
-    assert type(d.updated(solver="x")) is Diagnostics
+    assert copied.active_bounds == d.active_bounds
+    assert type(d.updated(solver="x")) is Diagnostics and d.updated(solver="x").unsatisfied == d.unsatisfied
+    with pytest.raises(TypeError, match="no field"):
+        problem.structure().with_deferred(dict, ("no_such_field",))
+
+
+def test_converged_trim_result_reads_like_an_eagerly_built_one(f16, f16_trim):
+    # Oracle: the dataclass constructor (which wraps and copies the mappings) on the same field values
+    import dataclasses
+
+    from flightsym.trim.result import TrimResult
+
+    res = _fresh_trim(f16, f16_trim)
+    eager = TrimResult(**{f.name: getattr(res, f.name) for f in dataclasses.fields(TrimResult)})
+    assert res == eager and res.as_dict() == eager.as_dict() and repr(res) == repr(eager)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        res.residual = 0.0  # type: ignore[misc]
+    with pytest.raises(TypeError):
+        res.free["alpha"] = 0.0  # type: ignore[index]
+    with pytest.raises(TypeError, match="exactly the fields"):
+        TrimResult._trusted(model_name="f16")
 
 
 def test_failed_trim_computes_its_diagnostics_eagerly(f16):
