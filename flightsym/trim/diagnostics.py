@@ -145,8 +145,10 @@ class Diagnostics:
         new = object.__new__(_DeferredDiagnostics)
         d = new.__dict__
         d.update(self.__dict__)
-        for name, value in changes.items():
-            d[name] = FrozenMapping(value) if name in _MAPPINGS else value
+        for name, value in changes.items():  # a read-only mapping given is shared, not copied
+            d[name] = (
+                FrozenMapping(value) if name in _MAPPINGS and type(value) is not FrozenMapping else value
+            )
         for name in deferred:
             d.pop(name, None)
         d["_source"] = (compute, deferred)

@@ -12,8 +12,7 @@ from __future__ import annotations
 
 import functools
 import math
-from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
@@ -26,9 +25,10 @@ if TYPE_CHECKING:
 __all__ = ["NewtonOutcome", "newton", "solve_newton", "lstsq"]
 
 
-@dataclass(frozen=True)
-class NewtonOutcome:
+class NewtonOutcome(NamedTuple):
     """Where Newton stopped: ``z``, iterations, whether ``max |g| <= tol``, ``g(z)`` and the last Jacobian.
+
+    Immutable (a named tuple: built on every trim, much cheaper than a frozen dataclass).
 
     The Jacobian is the one at ``z`` except after the final polishing step, where it is the one at the
     point the step started from (within the tolerance of ``z``, so good for the condition number).

@@ -73,15 +73,16 @@ class TrimResult:
     def _trusted(cls, **values: Any) -> TrimResult:
         """Construct from the solver's own values, every field given by name (no defaults).
 
-        For the converged-trim path: ``arguments`` is the spec's read-only mapping and is shared, ``free``
-        and ``residuals`` are fresh dictionaries the result takes over (wrapped, not copied).
+        For the converged-trim path: read-only mappings (the spec's ``arguments``) are shared; ``free`` and
+        ``residuals`` given as dictionaries are fresh ones the result takes over (wrapped, not copied).
         """
         if values.keys() != _FIELD_NAMES:
             raise TypeError(f"TrimResult._trusted needs exactly the fields {sorted(_FIELD_NAMES)}")
-        if not isinstance(values["arguments"], FrozenMapping):
+        if type(values["arguments"]) is not FrozenMapping:
             values["arguments"] = FrozenMapping(values["arguments"])
         for name in ("free", "residuals"):
-            values[name] = FrozenMapping._wrap(values[name])
+            if type(values[name]) is not FrozenMapping:
+                values[name] = FrozenMapping._wrap(values[name])
         obj = object.__new__(cls)
         obj.__dict__.update(values)  # a frozen dataclass without slots: what its __init__ stores
         return obj

@@ -24,15 +24,15 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import partial
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
 from flightsym.cache import CompiledCache, fingerprint
 from flightsym.errors import SpecificationError, TrimError, UnknownSignalError
-from flightsym.model import Model
+from flightsym.model import FrozenMapping, Model
 from flightsym.trim.conditions import make_spec
 from flightsym.trim.diagnostics import Diagnostics
 from flightsym.trim.ipopt import solve_ipopt
@@ -65,9 +65,9 @@ class SolveOptions:
     fallback: bool = True
 
 
-@dataclass(frozen=True)
-class _Attempt:
-    """What one solve path returned."""
+class _Attempt(NamedTuple):
+    """What one solve path returned (immutable; a named tuple: built on every trim, ~10x cheaper than a
+    frozen dataclass)."""
 
     z: np.ndarray
     iterations: int
@@ -77,7 +77,7 @@ class _Attempt:
     g_J: tuple[np.ndarray, np.ndarray] | None = None  # (g, a Jacobian near z) when the solver has them
     least_squares: np.ndarray | None = None  # Newton's (bounded least-squares) end point
     point: tuple[np.ndarray, ...] | None = None  # the point values at z, when the solver returned them
-    notes: tuple[str, ...] = field(default=())
+    notes: tuple[str, ...] = ()
 
 
 def _newton_path(problem, c, z0, s, opt: SolveOptions) -> _Attempt:
@@ -257,6 +257,8 @@ def _result(
 
 #: Diagnostics fields of a converged trim computed only when read (:meth:`Diagnostics.with_deferred`).
 _CONVERGED_DEFERRED = ("active_bounds", "bound_values", "unsatisfied", "condition_number")
+#: The empty read-only mapping of a converged trim's failure fields (immutable: shared by all results).
+_NONE = FrozenMapping()
 
 
 def _converged_result(
@@ -277,18 +279,19 @@ def _converged_result(
     beyond rounding at the tolerance) and the condition number (an SVD) are computed when first read.
     """
     z = attempt.z
-    residuals = dict(zip(problem.equations, g_list, strict=True))
+    # one read-only mapping of the residuals, shared by the result and its diagnostics
+    residuals = FrozenMapping._wrap(dict(zip(problem.equations, g_list, strict=True)))
     z_list = z.tolist()
     diag = problem.structure().with_deferred(
         partial(_converged_fields, problem, z_list, s, J, residuals, tol),
         _CONVERGED_DEFERRED,
         residuals=residuals,
-        nearest={},
+        nearest=_NONE,
         solver=attempt.solver,
         tolerance=float(tol),
         notes=tuple(notes),
-        non_finite={},
-        non_finite_point={},
+        non_finite=_NONE,
+        non_finite_point=_NONE,
         flat_unknowns=(),
     )
     return TrimResult._trusted(
@@ -309,7 +312,7 @@ def _converged_result(
 
 
 def _converged_fields(
-    problem: TrimProblem, z_list: list[float], s: np.ndarray, J: np.ndarray, residuals: dict, tol: float
+    problem: TrimProblem, z_list: list[float], s: np.ndarray, J: np.ndarray, residuals: Mapping, tol: float
 ) -> dict[str, Any]:
     """The deferred diagnostics of a converged trim (:data:`_CONVERGED_DEFERRED`)."""
     active, bound_values = _active_bounds(problem, z_list, s)
