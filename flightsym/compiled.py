@@ -111,7 +111,8 @@ class BufferedFunction:
 #: Environment variable naming the directory of the on-disk JIT cache (overrides the default).
 CACHE_DIR_ENV = "FLIGHTSYM_CACHE_DIR"
 
-_JIT_FLAGS = ("-O1", "-shared", "-fPIC")  # -O1: as fast as -O2 on these graphs, compiles faster
+# -O2: the F-16 linearization 1.37 -> 1.20 µs a call (-O1), its compile 0.55 -> 0.75 s
+_JIT_FLAGS = ("-O2", "-shared", "-fPIC")
 
 
 def jit_cache_dir(directory: str | os.PathLike[str] | None = None) -> Path:
@@ -217,7 +218,7 @@ def casadi_function(
     F-16's f).  The merged graph has fewer instructions (the F-16's packed Jacobian: 8041 -> 6053).
 
     With ``jit=True`` CasADi generates C for the expression graph (interpolant nodes included), the system C
-    compiler builds a shared object (``cc -O1 -shared -fPIC``) in a private temporary directory, and the
+    compiler builds a shared object (``cc -O2 -shared -fPIC``) in a private temporary directory, and the
     result is kept in the JIT cache directory (:func:`jit_cache_dir`: ``cache_dir``, else
     ``$FLIGHTSYM_CACHE_DIR``, else ``~/.cache/flightsym/jit``) under the SHA-256 of the serialized function
     (which covers the model's equations), the CasADi version, the compiler and its flags.  A function
