@@ -148,8 +148,7 @@ def initial_guess(problem: TrimProblem, spec: TrimSpec, warm: Any = None) -> np.
             f"warm start: the operating point does not match the signals of model {problem.model.name!r}"
         )
     z0 = xup[problem.warm_index]
-    finite = np.isfinite(z0)
-    if not finite.all():
-        i = int(np.flatnonzero(~finite)[0])
+    if not all(map(math.isfinite, z0.tolist())):  # (on a dozen numbers: cheaper than numpy's test)
+        i = int(np.flatnonzero(~np.isfinite(z0))[0])
         raise NonFiniteInputError(f"guess {problem.unknowns[i]!r} is {z0[i]}; a finite value is required")
     return np.minimum(np.maximum(z0, problem.lb), problem.ub)

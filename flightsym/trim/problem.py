@@ -429,7 +429,11 @@ class TrimProblem:
         if not np.isfinite(z).all():
             xs, us, ps = self.named_values(spec, z)
             return OperatingPoint.from_model(self.model, xs, us, None, ps)
-        x, u, p, xdot, y = self._bpoint(z, c) if values is None else values
+        return self._trusted_point(self._bpoint(z, c) if values is None else values)
+
+    def _trusted_point(self, values: Sequence[np.ndarray]) -> OperatingPoint:
+        """The :class:`OperatingPoint` of this problem's point values ``[x, u, p, xdot, y]`` at a finite ``z``."""
+        x, u, p, xdot, y = values
         return OperatingPoint._trusted(
             self.model.name, x, u, self._nu0, p, 0.0, xdot, y, self._point_names, self._units
         )

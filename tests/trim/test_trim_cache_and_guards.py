@@ -283,3 +283,45 @@ def test_trim_batch_failed_point_gets_the_single_trim_diagnostics(f16):
     assert res[1].message == single.message
     with pytest.raises(SpecificationError, match="not a number"):
         trim_batch(f16, "level", [{"speed": True}])
+
+
+def test_warm_start_from_a_point_with_a_non_finite_or_huge_value(f16):
+    # Oracle: the definition -- a NaN or infinite warm-start value is refused by name; huge finite values are
+    # taken and projected onto the bounds (numpy's clip of the same numbers).
+    from flightsym.errors import NonFiniteInputError
+    from flightsym.operating_point import OperatingPoint
+    from flightsym.trim.problem import cached_problem
+
+    first = trim(f16, "level", **F16)
+    op = first.operating_point
+    problem = cached_problem(f16, first.spec)
+
+    def point(**values):
+        x, u = op.x.copy(), op.u.copy()
+        for name, v in values.items():
+            if name in f16.states:
+                x[f16.states.index(name)] = v
+            else:
+                u[f16.inputs.index(name)] = v
+        return OperatingPoint._trusted(
+            op.model_name,
+            x,
+            u,
+            op.nu.copy(),
+            op.p.copy(),
+            0.0,
+            op.xdot.copy(),
+            op.y.copy(),
+            op.names,
+            op.units,
+        )
+
+    for bad in (np.nan, np.inf, -np.inf):
+        with pytest.raises(NonFiniteInputError, match="guess 'alpha'"):
+            problem.guess(first.spec, point(alpha=bad))
+    huge = {"alpha": 1e200, "throttle": 1e300, "elevator": -1e300}
+    z0 = problem.guess(first.spec, point(**huge))
+    for name, v in huge.items():
+        i = problem.unknowns.index(name)
+        assert z0[i] == np.clip(v, problem.lb[i], problem.ub[i])
+    assert np.isfinite(problem.ub[problem.unknowns.index("throttle")])
