@@ -275,8 +275,8 @@ def _converged_result(
 ) -> TrimResult:
     """The result of a converged solve (finite residuals within ``tol``, no violated output bound).
 
-    The same content as the failure path builds; the bound bookkeeping, the unsatisfied equations (none
-    beyond rounding at the tolerance) and the condition number (an SVD) are computed when first read.
+    The same content the failure path builds; the active bounds and their values, the unsatisfied equations
+    (none, for a converged solve) and the condition number (an SVD) are computed when one is first read.
     """
     z = attempt.z
     # one read-only mapping of the residuals, shared by the result and its diagnostics
