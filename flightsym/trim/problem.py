@@ -18,6 +18,7 @@ of them changes it.
 
 from __future__ import annotations
 
+import math
 import threading
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -426,14 +427,10 @@ class TrimProblem:
         it, as the compiled Newton loop returns it); a non-finite ``z`` goes through
         :meth:`OperatingPoint.from_model`, which reports it by name.
         """
-        if not np.isfinite(z).all():
+        if not all(map(math.isfinite, z.tolist())):  # (on a dozen numbers: cheaper than numpy's test)
             xs, us, ps = self.named_values(spec, z)
             return OperatingPoint.from_model(self.model, xs, us, None, ps)
-        return self._trusted_point(self._bpoint(z, c) if values is None else values)
-
-    def _trusted_point(self, values: Sequence[np.ndarray]) -> OperatingPoint:
-        """The :class:`OperatingPoint` of this problem's point values ``[x, u, p, xdot, y]`` at a finite ``z``."""
-        x, u, p, xdot, y = values
+        x, u, p, xdot, y = self._bpoint(z, c) if values is None else values
         return OperatingPoint._trusted(
             self.model.name, x, u, self._nu0, p, 0.0, xdot, y, self._point_names, self._units
         )

@@ -299,11 +299,7 @@ def _converged_result(
         condition=spec.condition,
         arguments=spec.arguments,
         success=True,
-        operating_point=(
-            problem._trusted_point(attempt.point)
-            if attempt.point is not None and all(map(math.isfinite, z_list))
-            else problem.operating_point(z, c, spec, attempt.point)
-        ),
+        operating_point=problem.operating_point(z, c, spec, attempt.point),
         free=dict(zip(problem.unknowns, z_list, strict=True)),
         residuals=residuals,
         residual=max(map(abs, g_list), default=0.0),
